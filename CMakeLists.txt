@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because PCL's CMake config probes MPI::MPI_C through VTK on Debian 12.
+project(stlio VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(STLIO_BUILD_TESTS "Build the Catch2 tests" ON)
+
+# Warnings as errors for project code only: third-party headers are included as SYSTEM.
+add_library(stlio_warnings INTERFACE)
+target_compile_options(stlio_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(tools)
+
+if(STLIO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

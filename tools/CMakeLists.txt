@@ -1,0 +1,4 @@
+# The edges: file formats and offline tools. Each subfolder is one static library plus its programs.
+add_subdirectory(io)
+add_subdirectory(sim)
+add_subdirectory(eval)
