@@ -2,3 +2,4 @@
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(baseline)

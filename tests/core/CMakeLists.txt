@@ -1,1 +1,1 @@
-stlio_add_test(test_core SOURCES test_imu_units.cpp LIBS stlio_core)
+stlio_add_test(test_core SOURCES test_imu_units.cpp test_imu_init.cpp LIBS stlio_core)

@@ -1,0 +1,90 @@
+// stlio-deadreckon: IMU-only dead reckoning of a recording, the baseline every estimator must
+// beat. Initialises gravity and gyro bias from the stationary start, then integrates.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "stlio/core/imu.hpp"
+#include "stlio/core/imu_init.hpp"
+#include "stlio/core/strapdown.hpp"
+#include "stlio/io/bag.hpp"
+#include "stlio/io/tum.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"stlio-deadreckon: IMU-only dead reckoning of a ROS 1 bag (baseline), TUM output"};
+  std::string bag_path, out_path, topic, unit = "m/s^2";
+  double init_window = 1.0;
+  app.add_option("BAG", bag_path, "input ROS 1 bag")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out_path, "output TUM trajectory (body pose at every IMU sample)")
+      ->required();
+  app.add_option("--imu-topic", topic, "IMU topic (default: the bag's only sensor_msgs/Imu topic)");
+  app.add_option("--accel-unit", unit, "accelerometer unit of the recording: m/s^2 or g")
+      ->check(CLI::IsMember({"m/s^2", "g"}));
+  app.add_option("--init-window", init_window, "s of the stationary start used to initialise")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    stlio::io::BagReader bag(bag_path);
+    if (topic.empty()) {
+      for (const auto& t : bag.topics()) {
+        if (t.datatype != "sensor_msgs/Imu") continue;
+        if (!topic.empty())
+          throw std::runtime_error("several IMU topics (" + topic + ", " + t.name +
+                                   "): choose one with --imu-topic");
+        topic = t.name;
+      }
+      if (topic.empty()) throw std::runtime_error("no sensor_msgs/Imu topic in " + bag_path);
+    }
+    std::vector<stlio::ImuSample> raw;
+    stlio::io::BagHandlers handlers;
+    handlers.imu = [&](const std::string&, int64_t, const stlio::io::ImuMessage& m) {
+      stlio::ImuSample s;
+      s.time = m.header.stamp_ns * 1e-9;
+      s.angular_velocity = m.angular_velocity;
+      s.linear_acceleration = m.linear_acceleration;
+      raw.push_back(s);
+    };
+    bag.read({topic}, handlers);
+    const auto accel_unit = unit == "g" ? stlio::AccelUnit::kStandardGravity
+                                        : stlio::AccelUnit::kMetersPerSecondSquared;
+    const stlio::AccelUnitCheck check = stlio::checkAccelUnits(raw, accel_unit);
+    if (!check.consistent) std::fprintf(stderr, "stlio-deadreckon: warning: %s\n", check.message.c_str());
+    std::vector<stlio::ImuSample> samples;
+    samples.reserve(raw.size());
+    for (const auto& s : raw) samples.push_back(stlio::toSi(s, accel_unit));
+
+    stlio::ImuInitOptions init_options;
+    init_options.window = init_window;
+    const stlio::ImuInit init = stlio::initializeImu(samples, init_options);
+    if (!init.ok) throw std::runtime_error("IMU initialisation failed: " + init.message);
+    if (!init.stationary) std::fprintf(stderr, "stlio-deadreckon: warning: %s\n", init.message.c_str());
+
+    stlio::NavState state;
+    state.time = samples.front().time;
+    state.world_R_body = init.world_R_body;
+    stlio::ImuBiases biases;
+    biases.gyro = init.gyro_bias;
+    const Eigen::Vector3d gravity(0, 0, -init.accel_scale * stlio::kStandardGravity);
+    std::vector<stlio::io::StampedPose> poses;
+    auto record = [&] {
+      stlio::io::StampedPose p;
+      p.time = state.time;
+      p.position = state.position;
+      p.orientation = Eigen::Quaterniond(state.world_R_body).normalized();
+      poses.push_back(p);
+    };
+    record();
+    for (size_t k = 0; k + 1 < samples.size(); ++k) {
+      stlio::integrate(state, samples[k], samples[k + 1], biases, gravity);
+      record();
+    }
+    stlio::io::writeTum(out_path, poses);
+    std::printf("stlio-deadreckon: %zu IMU samples on %s, %s start -> %s\n", samples.size(),
+                topic.c_str(), init.stationary ? "stationary" : "moving", out_path.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stlio-deadreckon: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
