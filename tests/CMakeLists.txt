@@ -5,9 +5,10 @@ include(Catch)
 add_library(stlio_catch_main STATIC catch_main.cpp)
 target_link_libraries(stlio_catch_main PUBLIC Catch2::Catch2)
 
-# stlio_add_test(NAME SOURCES... LIBS ...): one test binary, its cases registered in CTest.
+# stlio_add_test(NAME SOURCES ... LIBS ... [PROPERTIES ...]): one test binary, its cases
+# registered in CTest (PROPERTIES are set on every case, e.g. FIXTURES_REQUIRED).
 function(stlio_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE stlio_catch_main ${ARG_LIBS} stlio_warnings)
   target_compile_definitions(${name} PRIVATE

@@ -53,6 +53,7 @@ objects:
 }
 
 io::StampedPose interpolate(const std::vector<io::StampedPose>& gt, double t) {
+  if (std::abs(t - gt.front().time) < 1e-6) return gt.front();
   auto it = std::lower_bound(gt.begin(), gt.end(), t,
                              [](const io::StampedPose& p, double v) { return p.time < v; });
   REQUIRE(it != gt.begin());
@@ -137,7 +138,7 @@ TEST_CASE("simulated points re-projected with ground truth land on the scene") {
   const sim::World world(sc.ground, sc.statics, sc.objects);
   const sim::Trajectory traj(sc.trajectory, sc.duration);
   double worst_static = 0, worst_dynamic = 0;
-  size_t statics = 0, dynamics = 0;
+  size_t statics = 0, dynamics = 0, bad_labels = 0;
   for (const Scan& scan : d.scans) {
     REQUIRE(d.labels.count(scan.header_stamp_ns));
     const io::PointCloud2Message& labels = d.labels.at(scan.header_stamp_ns);
@@ -151,14 +152,13 @@ TEST_CASE("simulated points re-projected with ground truth land on the scene") {
       world_T_body.translation() = body.position;
       const Eigen::Vector3d w =
           world_T_body * sc.sensor.body_T_lidar * Eigen::Vector3d(p.x, p.y, p.z);
-      if (labelOf(labels, p.index) == 0) {
+      const uint8_t label = labelOf(labels, p.index);
+      const uint16_t id = objectOf(labels, p.index);
+      if (label == 0 && id == 0) {
         worst_static = std::max(worst_static, world.staticDistance(w));
         ++statics;
-      } else {
-        REQUIRE(labelOf(labels, p.index) == 1);
-        const uint16_t id = objectOf(labels, p.index);
-        REQUIRE(id >= 1);
-        const sim::MovingObject& obj = sc.objects.at(id - 1);
+      } else if (label == 1 && id >= 1 && id <= sc.objects.size()) {
+        const sim::MovingObject& obj = sc.objects[id - 1];
         Eigen::Vector3d position;
         double yaw;
         obj.pose(t - sc.start_ns * 1e-9, traj, &position, &yaw);
@@ -173,9 +173,13 @@ TEST_CASE("simulated points re-projected with ground truth land on the scene") {
         }
         worst_dynamic = std::max(worst_dynamic, dist);
         ++dynamics;
+      } else {
+        ++bad_labels;  // a finite point must be static (id 0) or dynamic with a valid id
       }
     }
   }
+  CAPTURE(worst_static, worst_dynamic, statics, dynamics);
+  CHECK(bad_labels == 0);
   CHECK(statics > 1000);
   CHECK(dynamics > 50);
   // Noise-free: the only errors are float32 coordinates and pose interpolation between 200 Hz

@@ -1,1 +1,26 @@
-# (filled in by the module's owner)
+# stlio_io: recordings and files at the edge - ROS 1 bags, PointCloud2 / Livox decoding into
+# stlio::Scan, TUM trajectories, PCD maps. ROS and PCL stay private to this library's .cpp files.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/rosbag_storage.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/pcl_io.cmake)
+
+add_library(stlio_io STATIC
+  src/messages.cpp
+  src/cloud_build.cpp
+  src/cloud_layout.cpp
+  src/time_convention.cpp
+  src/azimuth_time.cpp
+  src/point_cloud_decode.cpp
+  src/livox_decode.cpp
+  src/ros_livox_msg.cpp
+  src/ros_convert.cpp
+  src/bag_reader.cpp
+  src/bag_writer.cpp
+  src/tum.cpp
+  src/pcd_write.cpp
+  src/pcd_read.cpp
+)
+target_include_directories(stlio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(stlio_io
+  PUBLIC stlio_core Eigen3::Eigen
+  PRIVATE stlio::rosbag_storage stlio::pcl_io stlio_warnings)

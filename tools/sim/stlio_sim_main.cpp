@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <unistd.h>
 
 #include "stlio/sim/scenario.hpp"
 #include "stlio/sim/simulator.hpp"
@@ -56,8 +57,13 @@ int main(int argc, char** argv) {
     options.scenario_text = text;
     options.benchmark_frames = !no_benchmark;
     options.threads = threads;
+    // Redrawn once per percent, and only on a terminal: logs stay clean.
+    const bool show = !quiet && isatty(fileno(stderr));
+    int last_percent = -1;
     auto bar = [&](double f) {
-      if (quiet) return;
+      const int percent = static_cast<int>(f * 100);
+      if (!show || percent == last_percent) return;
+      last_percent = percent;
       const int width = 40, filled = static_cast<int>(f * width);
       std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%", filled,
                    "########################################", width - filled, "", 100 * f);
