@@ -8,6 +8,7 @@
 #include "stlio/core/imu_init.hpp"
 #include "stlio/core/strapdown.hpp"
 #include "stlio/io/bag.hpp"
+#include "stlio/io/imu_convert.hpp"
 #include "stlio/io/tum.hpp"
 
 int main(int argc, char** argv) {
@@ -36,23 +37,19 @@ int main(int argc, char** argv) {
       }
       if (topic.empty()) throw std::runtime_error("no sensor_msgs/Imu topic in " + bag_path);
     }
-    std::vector<stlio::ImuSample> raw;
-    stlio::io::BagHandlers handlers;
-    handlers.imu = [&](const std::string&, int64_t, const stlio::io::ImuMessage& m) {
-      stlio::ImuSample s;
-      s.time = m.header.stamp_ns * 1e-9;
-      s.angular_velocity = m.angular_velocity;
-      s.linear_acceleration = m.linear_acceleration;
-      raw.push_back(s);
-    };
-    bag.read({topic}, handlers);
+    // Raw samples (recording's unit) feed the unit check; SI samples the integration.
     const auto accel_unit = unit == "g" ? stlio::AccelUnit::kStandardGravity
                                         : stlio::AccelUnit::kMetersPerSecondSquared;
+    std::vector<stlio::ImuSample> raw, samples;
+    stlio::io::BagHandlers handlers;
+    handlers.imu = [&](const std::string&, int64_t, const stlio::io::ImuMessage& m) {
+      raw.push_back(stlio::io::toImuSample(m, stlio::AccelUnit::kMetersPerSecondSquared));
+      samples.push_back(stlio::io::toImuSample(m, accel_unit));
+    };
+    bag.read({topic}, handlers);
     const stlio::AccelUnitCheck check = stlio::checkAccelUnits(raw, accel_unit);
-    if (!check.consistent) std::fprintf(stderr, "stlio-deadreckon: warning: %s\n", check.message.c_str());
-    std::vector<stlio::ImuSample> samples;
-    samples.reserve(raw.size());
-    for (const auto& s : raw) samples.push_back(stlio::toSi(s, accel_unit));
+    if (!check.consistent)
+      std::fprintf(stderr, "stlio-deadreckon: warning: %s\n", check.message.c_str());
 
     stlio::ImuInitOptions init_options;
     init_options.window = init_window;
