@@ -24,7 +24,8 @@ ImuInit initializeImu(const std::vector<ImuSample>& samples, const ImuInitOption
     ++n;
   }
   if (n < 10) {
-    init.message = "fewer than 10 IMU samples in the first " + std::to_string(options.window) + " s";
+    init.message =
+        "fewer than 10 IMU samples in the first " + std::to_string(options.window) + " s";
     return init;
   }
   const Eigen::Vector3d mean_w = sum_w / n, mean_a = sum_a / n;

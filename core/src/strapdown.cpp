@@ -16,10 +16,9 @@ void integrate(NavState& s, const ImuSample& a, const ImuSample& b, const ImuBia
   if (dt <= 0) return;
   const Eigen::Vector3d w = 0.5 * (a.angular_velocity + b.angular_velocity) - biases.gyro;
   const Eigen::Matrix3d R_next = s.world_R_body * expSo3(w * dt);
-  const Eigen::Vector3d acc =
-      0.5 * (s.world_R_body * (a.linear_acceleration - biases.accel) +
-             R_next * (b.linear_acceleration - biases.accel)) +
-      gravity;
+  const Eigen::Vector3d acc = 0.5 * (s.world_R_body * (a.linear_acceleration - biases.accel) +
+                                     R_next * (b.linear_acceleration - biases.accel)) +
+                              gravity;
   s.position += s.velocity * dt + 0.5 * acc * dt * dt;
   s.velocity += acc * dt;
   s.world_R_body = R_next;

@@ -9,9 +9,9 @@ using namespace stlio;
 
 namespace {
 std::vector<ImuSample> tilted(double gyro_jitter, int count = 400) {
-  const Eigen::Matrix3d world_R_body =
-      (Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitY()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d world_R_body = (Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()) *
+                                        Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitY()))
+                                           .toRotationMatrix();
   std::vector<ImuSample> out;
   for (int i = 0; i < count; ++i) {
     ImuSample s;

@@ -40,9 +40,9 @@ TEST_CASE("unknown keys and bad values are errors naming the key") {
                     Catch::Contains("unknown sensor model 'vlp17'"));
   CHECK_THROWS_WITH(parseScenario(std::string(kMinimal) + "sensor: {rate: -1}\n", "t.yaml"),
                     Catch::Contains("t.yaml.sensor.rate: must be > 0"));
-  CHECK_THROWS_WITH(parseScenario(std::string(kMinimal) + "objects: {list: [{kind: tank}]}\n",
-                                  "t.yaml"),
-                    Catch::Contains("unknown object kind 'tank'"));
+  CHECK_THROWS_WITH(
+      parseScenario(std::string(kMinimal) + "objects: {list: [{kind: tank}]}\n", "t.yaml"),
+      Catch::Contains("unknown object kind 'tank'"));
   CHECK_THROWS_WITH(parseScenario("duration: 1\n", "t.yaml"),
                     Catch::Contains("t.yaml.trajectory: missing"));
   CHECK_THROWS_WITH(parseScenario("trajectory: [1, 2\n", "t.yaml"),

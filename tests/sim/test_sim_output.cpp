@@ -214,9 +214,9 @@ TEST_CASE("range noise shows up with its configured size") {
     for (const ScanPoint& p : scan.points) {
       if (labelOf(labels, p.index) != 0) continue;
       const io::StampedPose body = interpolate(gt, scan.start_time + p.time);
-      const Eigen::Vector3d w = body.orientation * (sc.sensor.body_T_lidar *
-                                                    Eigen::Vector3d(p.x, p.y, p.z)) +
-                                body.position;
+      const Eigen::Vector3d w =
+          body.orientation * (sc.sensor.body_T_lidar * Eigen::Vector3d(p.x, p.y, p.z)) +
+          body.position;
       const double dist = world.staticDistance(w);
       sum_sq += dist * dist;
       ++n;

@@ -104,9 +104,9 @@ TEST_CASE("noise-free IMU dead-reckoning reproduces the trajectory") {
     const Eigen::Matrix3d R_next =
         R * (w.norm() > 0 ? Eigen::AngleAxisd(w.norm() * dt, w.normalized()).toRotationMatrix()
                           : Eigen::Matrix3d::Identity());
-    const Eigen::Vector3d a = 0.5 * (R * imu[k].linear_acceleration +
-                                     R_next * imu[k + 1].linear_acceleration) +
-                              worldGravity();
+    const Eigen::Vector3d a =
+        0.5 * (R * imu[k].linear_acceleration + R_next * imu[k + 1].linear_acceleration) +
+        worldGravity();
     p += v * dt + 0.5 * a * dt * dt;
     v += a * dt;
     R = R_next;

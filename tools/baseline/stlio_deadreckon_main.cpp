@@ -55,7 +55,8 @@ int main(int argc, char** argv) {
     init_options.window = init_window;
     const stlio::ImuInit init = stlio::initializeImu(samples, init_options);
     if (!init.ok) throw std::runtime_error("IMU initialisation failed: " + init.message);
-    if (!init.stationary) std::fprintf(stderr, "stlio-deadreckon: warning: %s\n", init.message.c_str());
+    if (!init.stationary)
+      std::fprintf(stderr, "stlio-deadreckon: warning: %s\n", init.message.c_str());
 
     stlio::NavState state;
     state.time = samples.front().time;

@@ -1,11 +1,11 @@
 // stlio-sim: simulates a scenario (dynamic scene, LiDAR, IMU) with exact ground truth.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <unistd.h>
 
 #include "stlio/sim/scenario.hpp"
 #include "stlio/sim/simulator.hpp"
@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
                  "replace the scenario's sensor: vlp16, hdl32e, os1-64, os1-128, mid360, avia");
   app.add_option("--duration", duration, "override the sequence length, s")
       ->check(CLI::PositiveNumber);
-  app.add_option("--seed", seed, "override the scenario's random seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "override the scenario's random seed")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--threads", threads, "ray-casting threads (output is identical for any count)")
       ->check(CLI::Range(1, 64));
   app.add_flag("--no-benchmark", no_benchmark, "skip the pcd/ frames and gt_cloud.pcd");
@@ -70,12 +71,12 @@ int main(int argc, char** argv) {
       if (f >= 1) std::fprintf(stderr, "\n");
     };
     const stlio::sim::SimSummary summary = stlio::sim::runSimulation(scenario, options, bar);
-    std::printf("scenario %s, sensor %s: %llu scans in %.1f s, %.0f points/scan, dynamic share "
-                "%.1f %%, path %.1f m -> %s\n",
-                scenario.name.c_str(), scenario.sensor.name.c_str(),
-                static_cast<unsigned long long>(summary.scans), summary.seconds,
-                summary.pointsPerScan(), 100 * summary.dynamicShare(), summary.path_length,
-                options.out_dir.c_str());
+    std::printf(
+        "scenario %s, sensor %s: %llu scans in %.1f s, %.0f points/scan, dynamic share "
+        "%.1f %%, path %.1f m -> %s\n",
+        scenario.name.c_str(), scenario.sensor.name.c_str(),
+        static_cast<unsigned long long>(summary.scans), summary.seconds, summary.pointsPerScan(),
+        100 * summary.dynamicShare(), summary.path_length, options.out_dir.c_str());
     std::printf("%s\n", stlio::sim::summaryJson(scenario, summary).c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stlio-sim: error: %s\n", e.what());

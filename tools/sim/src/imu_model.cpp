@@ -12,8 +12,8 @@ Eigen::Vector3d gaussian3(const CounterRng& rng, uint64_t index) {
 }
 }  // namespace
 
-std::vector<ImuSample> simulateImu(const Trajectory& trajectory, const ImuSpec& spec,
-                                   uint64_t seed, std::vector<ImuTruth>* truths) {
+std::vector<ImuSample> simulateImu(const Trajectory& trajectory, const ImuSpec& spec, uint64_t seed,
+                                   std::vector<ImuTruth>* truths) {
   const double dt = 1.0 / spec.rate;
   const CounterRng gyro_noise(seed, kStreamImuGyro), accel_noise(seed, kStreamImuAccel);
   const CounterRng gyro_walk(seed, kStreamImuGyroBias), accel_walk(seed, kStreamImuAccelBias);
@@ -37,8 +37,8 @@ std::vector<ImuSample> simulateImu(const Trajectory& trajectory, const ImuSpec& 
     ImuSample sample;
     sample.time = t;
     sample.angular_velocity = s.angular_velocity + bg + gn * gaussian3(gyro_noise, k);
-    sample.linear_acceleration = world_R_body.transpose() * (s.acceleration - worldGravity()) +
-                                 ba + an * gaussian3(accel_noise, k);
+    sample.linear_acceleration = world_R_body.transpose() * (s.acceleration - worldGravity()) + ba +
+                                 an * gaussian3(accel_noise, k);
     samples.push_back(sample);
     if (truths) truths->push_back({bg, ba});
     bg += gw * gaussian3(gyro_walk, k + 1);

@@ -51,7 +51,8 @@ SensorSpec parseSensor(StrictMap m, const std::string& override_model) {
   if (s.dropout >= 1) throw ScenarioError(m.where("dropout") + ": must be < 1");
   if (s.columns != 512 && s.columns != 1024 && s.columns != 2048)
     throw ScenarioError(m.where("columns") + ": Ouster resolution must be 512, 1024 or 2048");
-  if (s.range_min >= s.range_max) throw ScenarioError(m.where("range_min") + ": must be < range_max");
+  if (s.range_min >= s.range_max)
+    throw ScenarioError(m.where("range_min") + ": must be < range_max");
   StrictMap ex = m.child("extrinsic");
   s.body_T_lidar.translation() = ex.vec3("translation", s.body_T_lidar.translation());
   const Eigen::Vector3d rpy = ex.vec3("rpy_deg", Eigen::Vector3d::Zero()) * kDeg;
@@ -68,10 +69,14 @@ ImuSpec parseImu(StrictMap m, const SensorSpec& sensor) {
   ImuSpec s;
   s.rate = m.positive("rate", s.rate);
   const std::string unit = m.get<std::string>("unit", "sensor");
-  if (unit == "sensor") s.in_g = sensor.imu_in_g;
-  else if (unit == "g") s.in_g = true;
-  else if (unit == "m/s^2") s.in_g = false;
-  else throw ScenarioError(m.where("unit") + ": expected sensor, g or m/s^2 (got '" + unit + "')");
+  if (unit == "sensor")
+    s.in_g = sensor.imu_in_g;
+  else if (unit == "g")
+    s.in_g = true;
+  else if (unit == "m/s^2")
+    s.in_g = false;
+  else
+    throw ScenarioError(m.where("unit") + ": expected sensor, g or m/s^2 (got '" + unit + "')");
   s.gyro_noise_density = m.nonNegative("gyro_noise_density", s.gyro_noise_density);
   s.accel_noise_density = m.nonNegative("accel_noise_density", s.accel_noise_density);
   s.gyro_bias_walk = m.nonNegative("gyro_bias_walk", s.gyro_bias_walk);
@@ -85,9 +90,12 @@ ImuSpec parseImu(StrictMap m, const SensorSpec& sensor) {
 TrajectorySpec parseTrajectory(StrictMap m) {
   TrajectorySpec s;
   const std::string motion = m.get<std::string>("motion", "walk");
-  if (motion == "walk") s.kind = MotionKind::kWalk;
-  else if (motion == "vehicle") s.kind = MotionKind::kVehicle;
-  else throw ScenarioError(m.where("motion") + ": expected walk or vehicle (got '" + motion + "')");
+  if (motion == "walk")
+    s.kind = MotionKind::kWalk;
+  else if (motion == "vehicle")
+    s.kind = MotionKind::kVehicle;
+  else
+    throw ScenarioError(m.where("motion") + ": expected walk or vehicle (got '" + motion + "')");
   if (s.kind == MotionKind::kVehicle) {
     s.speed = 10;
     s.acceleration = 1.5;
@@ -114,7 +122,8 @@ TrajectorySpec parseTrajectory(StrictMap m) {
 void parseWorld(StrictMap m, uint64_t seed, Scenario* sc) {
   if (m.has("ground")) {
     const YAML::Node g = m.raw("ground");
-    if (g.IsScalar() && !g.as<bool>()) sc->ground.reset();
+    if (g.IsScalar() && !g.as<bool>())
+      sc->ground.reset();
     else if (!g.IsScalar()) {
       StrictMap gm(g, m.where("ground"));
       sc->ground = GroundPlane{gm.get<double>("height", 0.0)};

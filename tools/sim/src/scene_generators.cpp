@@ -128,7 +128,8 @@ void generateScatter(const ScatterSpec& s, uint64_t seed, std::vector<StaticPrim
   };
   Eigen::Vector2d p;
   for (int i = 0; i < s.poles; ++i)
-    if (place(&p)) out->push_back(cylinder(p, draw.uniform(0.08, 0.3), 0, draw.uniform(2, 8), 0.6f));
+    if (place(&p))
+      out->push_back(cylinder(p, draw.uniform(0.08, 0.3), 0, draw.uniform(2, 8), 0.6f));
   for (int i = 0; i < s.boxes; ++i) {
     if (!place(&p)) continue;
     const Eigen::Vector3d size(draw.uniform(1, 4), draw.uniform(1, 4), draw.uniform(0.5, 3));

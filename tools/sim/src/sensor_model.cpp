@@ -70,8 +70,8 @@ std::vector<Firing> aviaFirings(const SensorSpec& spec, uint64_t sweep) {
     const double t = j / point_rate, abs_t = sweep * period + t;
     const int line = j % 6;
     const double u = 0.5 * radius * (std::cos(w1 * abs_t) + std::cos(w2 * abs_t));
-    const double v = 0.5 * radius * (std::sin(w1 * abs_t) - std::sin(w2 * abs_t)) +
-                     (line - 2.5) * 0.8 * kDeg;
+    const double v =
+        0.5 * radius * (std::sin(w1 * abs_t) - std::sin(w2 * abs_t)) + (line - 2.5) * 0.8 * kDeg;
     if (std::abs(u) > 35.2 * kDeg || std::abs(v) > 38.6 * kDeg) continue;
     Firing f;
     f.time = t;
@@ -119,12 +119,18 @@ SensorModel parseSensorModel(const std::string& name) {
 
 std::string sensorModelName(SensorModel model) {
   switch (model) {
-    case SensorModel::kVlp16: return "vlp16";
-    case SensorModel::kHdl32e: return "hdl32e";
-    case SensorModel::kOs1_64: return "os1-64";
-    case SensorModel::kOs1_128: return "os1-128";
-    case SensorModel::kMid360: return "mid360";
-    case SensorModel::kAvia: return "avia";
+    case SensorModel::kVlp16:
+      return "vlp16";
+    case SensorModel::kHdl32e:
+      return "hdl32e";
+    case SensorModel::kOs1_64:
+      return "os1-64";
+    case SensorModel::kOs1_128:
+      return "os1-128";
+    case SensorModel::kMid360:
+      return "mid360";
+    case SensorModel::kAvia:
+      return "avia";
   }
   return "?";
 }
@@ -164,8 +170,8 @@ SensorSpec defaultSensorSpec(SensorModel model) {
       break;
     case SensorModel::kMid360:
     case SensorModel::kAvia:
-      s.format = model == SensorModel::kMid360 ? CloudFormat::kLivoxCustomV2
-                                                : CloudFormat::kLivoxCustomV1;
+      s.format =
+          model == SensorModel::kMid360 ? CloudFormat::kLivoxCustomV2 : CloudFormat::kLivoxCustomV1;
       s.range_min = 0.2;
       s.range_max = model == SensorModel::kMid360 ? 40.0 : 200.0;
       s.range_sigma = 0.02;
@@ -201,10 +207,14 @@ std::vector<Firing> sweepFirings(const SensorSpec& spec, uint64_t sweep_index) {
         elevations.push_back(i % 2 == 0 ? -30.67 + (i / 2) * 1.333 : -9.33 + (i / 2) * 1.333);
       return velodyneFirings(spec, elevations, 1.152e-6, 46.08e-6);
     }
-    case SensorModel::kOs1_64: return ousterFirings(spec, 64, 33.2);
-    case SensorModel::kOs1_128: return ousterFirings(spec, 128, 45.0);
-    case SensorModel::kAvia: return aviaFirings(spec, sweep_index);
-    case SensorModel::kMid360: return mid360Firings(spec, sweep_index);
+    case SensorModel::kOs1_64:
+      return ousterFirings(spec, 64, 33.2);
+    case SensorModel::kOs1_128:
+      return ousterFirings(spec, 128, 45.0);
+    case SensorModel::kAvia:
+      return aviaFirings(spec, sweep_index);
+    case SensorModel::kMid360:
+      return mid360Firings(spec, sweep_index);
   }
   return {};
 }

@@ -39,7 +39,10 @@ std::optional<SurfaceHit> Box::intersect(const Ray& ray) const {
     double tn = (-half_size[a] - o[a]) / d[a];
     double tf = (half_size[a] - o[a]) / d[a];
     if (tn > tf) std::swap(tn, tf);
-    if (tn > t_near) { t_near = tn; axis = a; }
+    if (tn > t_near) {
+      t_near = tn;
+      axis = a;
+    }
     t_far = std::min(t_far, tf);
     if (t_near > t_far) return std::nullopt;
   }

@@ -27,8 +27,8 @@ io::ImuMessage imuMessage(const ImuSample& s, const ImuSpec& spec, int64_t stamp
   m.header.frame_id = frame;
   m.orientation_covariance[0] = -1;  // ROS convention: no orientation estimate
   m.angular_velocity = s.angular_velocity;
-  m.linear_acceleration = spec.in_g ? s.linear_acceleration / kStandardGravity
-                                    : s.linear_acceleration;
+  m.linear_acceleration =
+      spec.in_g ? s.linear_acceleration / kStandardGravity : s.linear_acceleration;
   const double gv = spec.gyro_noise_density * spec.gyro_noise_density * spec.rate;
   const double av = spec.accel_noise_density * spec.accel_noise_density * spec.rate;
   for (int i = 0; i < 3; ++i) {
@@ -111,7 +111,8 @@ SimSummary runSimulation(const Scenario& sc, const SimOptions& options,
       const int64_t start_ns =
           sc.start_ns + static_cast<int64_t>(std::llround(sweep.index * 1e9 / sc.sensor.rate));
       const int64_t receive_ns =
-          sc.start_ns + static_cast<int64_t>(std::llround((sweep.index + 1) * 1e9 / sc.sensor.rate));
+          sc.start_ns +
+          static_cast<int64_t>(std::llround((sweep.index + 1) * 1e9 / sc.sensor.rate));
       while (next_imu < imu.size() && imu_stamp(next_imu) <= receive_ns) {
         data.write(sc.sensor.imu_topic, imu_stamp(next_imu),
                    imuMessage(imu[next_imu], sc.imu, imu_stamp(next_imu), sc.sensor.frame_id));
@@ -145,8 +146,7 @@ SimSummary runSimulation(const Scenario& sc, const SimOptions& options,
       if (last_time >= 0) {
         // Relative times go through the cloud's own rounding (ns or float32 s) in the decoder;
         // the pose is taken at the exact firing time, which differs by < 10 ns.
-        gt.push_back(stamped(start_ns * 1e-9 + last_time,
-                             traj.pose(sweep.start_time + last_time)));
+        gt.push_back(stamped(start_ns * 1e-9 + last_time, traj.pose(sweep.start_time + last_time)));
       }
       if (options.benchmark_frames) {
         const Eigen::Isometry3d viewpoint =
@@ -172,8 +172,9 @@ SimSummary runSimulation(const Scenario& sc, const SimOptions& options,
     io::writePcd((out / "gt_cloud.pcd").string(), gt_cloud, Eigen::Vector3d::Zero(),
                  Eigen::Quaterniond::Identity());
   }
-  std::stable_sort(gt.begin(), gt.end(),
-                   [](const io::StampedPose& a, const io::StampedPose& b) { return a.time < b.time; });
+  std::stable_sort(gt.begin(), gt.end(), [](const io::StampedPose& a, const io::StampedPose& b) {
+    return a.time < b.time;
+  });
   io::writeTum((out / "gt.tum").string(), gt);
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -40,8 +40,8 @@ SimulatedSweep simulateSweep(const World& world, const Trajectory& trajectory,
         ray.world_point = world_T_lidar * local;
         const double incidence = std::abs(hit->normal.dot(world_ray.direction));
         const double jitter = 0.9 + 0.2 * speckle.uniform(key);
-        ray.intensity = static_cast<float>(std::min(255.0, 255.0 * hit->reflectivity *
-                                                               (0.3 + 0.7 * incidence) * jitter));
+        ray.intensity = static_cast<float>(
+            std::min(255.0, 255.0 * hit->reflectivity * (0.3 + 0.7 * incidence) * jitter));
         ray.reflectivity = static_cast<uint8_t>(std::lround(255.0 * hit->reflectivity));
         ray.object_id = hit->object_id;
       }

@@ -70,11 +70,12 @@ io::PointCloud2Message ousterCloud(const SimulatedSweep& sweep, int rows, int co
 io::PointCloud2Message livoxCloud(const SimulatedSweep& sweep,
                                   const std::vector<uint32_t>& published, bool absolute,
                                   int64_t start_ns) {
-  std::vector<io::PointField> fields = {
-      makeField("x", 0, PointFieldType::kFloat32), makeField("y", 4, PointFieldType::kFloat32),
-      makeField("z", 8, PointFieldType::kFloat32),
-      makeField("intensity", 12, PointFieldType::kFloat32),
-      makeField("tag", 16, PointFieldType::kUInt8), makeField("line", 17, PointFieldType::kUInt8)};
+  std::vector<io::PointField> fields = {makeField("x", 0, PointFieldType::kFloat32),
+                                        makeField("y", 4, PointFieldType::kFloat32),
+                                        makeField("z", 8, PointFieldType::kFloat32),
+                                        makeField("intensity", 12, PointFieldType::kFloat32),
+                                        makeField("tag", 16, PointFieldType::kUInt8),
+                                        makeField("line", 17, PointFieldType::kUInt8)};
   fields.push_back(absolute ? makeField("timestamp", 18, PointFieldType::kFloat64)
                             : makeField("offset_time", 18, PointFieldType::kUInt32));
   io::PointCloud2Message m =
@@ -149,7 +150,9 @@ SweepMessages formatSweep(const SensorSpec& sensor, const SimulatedSweep& sweep,
   header.stamp_ns = sweep_start_ns;
   header.frame_id = sensor.frame_id;
   switch (sensor.format) {
-    case CloudFormat::kVelodyne: out.cloud = velodyneCloud(sweep, out.published); break;
+    case CloudFormat::kVelodyne:
+      out.cloud = velodyneCloud(sweep, out.published);
+      break;
     case CloudFormat::kOuster:
       out.cloud = ousterCloud(sweep, organisedRows(sensor), sensor.columns);
       break;

@@ -16,7 +16,8 @@ class Polyline {
     cumulative_.push_back(0.0);
     for (size_t i = 1; i < points_.size(); ++i) {
       const double len = (points_[i] - points_[i - 1]).norm();
-      if (len <= 1e-9) throw std::invalid_argument("trajectory has two identical waypoints in a row");
+      if (len <= 1e-9)
+        throw std::invalid_argument("trajectory has two identical waypoints in a row");
       cumulative_.push_back(cumulative_.back() + len);
     }
     closed_ = closed;
@@ -81,8 +82,15 @@ Wave envelopedSine(double e, double de, double dde, double amplitude, double w, 
 
 // Quintic smootherstep: C2, 0 before 0 and 1 after 1; returns value and derivatives in x.
 void smootherstep(double x, double* v, double* dv, double* ddv) {
-  if (x <= 0) { *v = *dv = *ddv = 0; return; }
-  if (x >= 1) { *v = 1; *dv = *ddv = 0; return; }
+  if (x <= 0) {
+    *v = *dv = *ddv = 0;
+    return;
+  }
+  if (x >= 1) {
+    *v = 1;
+    *dv = *ddv = 0;
+    return;
+  }
   *v = x * x * x * (x * (6 * x - 15) + 10);
   *dv = 30 * x * x * (x - 1) * (x - 1);
   *ddv = 60 * x * (2 * x * x - 3 * x + 1);
@@ -154,7 +162,8 @@ Trajectory::Channels Trajectory::channels(double t) const {
   c.acceleration.z() += bob.accel;
   // Sway along the left vector L(yaw): d/dt L = -yaw' H, d2/dt2 L = -yaw'' H - yaw'^2 L.
   const double psi = p.w(), dpsi = v.w(), ddpsi = a.w();
-  const Eigen::Vector3d left(-std::sin(psi), std::cos(psi), 0), ahead(std::cos(psi), std::sin(psi), 0);
+  const Eigen::Vector3d left(-std::sin(psi), std::cos(psi), 0),
+      ahead(std::cos(psi), std::sin(psi), 0);
   const Eigen::Vector3d dleft = -dpsi * ahead, ddleft = -ddpsi * ahead - dpsi * dpsi * left;
   c.position += sway.value * left;
   c.velocity += sway.rate * left + sway.value * dleft;

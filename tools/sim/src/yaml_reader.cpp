@@ -2,7 +2,8 @@
 
 namespace stlio::sim {
 
-StrictMap::StrictMap(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+StrictMap::StrictMap(const YAML::Node& node, std::string path)
+    : node_(node), path_(std::move(path)) {
   if (node_ && !node_.IsMap() && !node_.IsNull())
     throw ScenarioError(path_ + ": expected a map of keys");
 }

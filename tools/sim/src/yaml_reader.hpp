@@ -30,7 +30,8 @@ class StrictMap {
     try {
       return n.as<T>();
     } catch (const YAML::Exception&) {
-      throw ScenarioError(where(key) + ": cannot read '" + YAML::Dump(n) + "' as the expected type");
+      throw ScenarioError(where(key) + ": cannot read '" + YAML::Dump(n) +
+                          "' as the expected type");
     }
   }
   double positive(const std::string& key, double fallback);

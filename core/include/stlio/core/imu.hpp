@@ -9,8 +9,8 @@ namespace stlio {
 constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
 
 struct ImuSample {
-  double time = 0.0;                                           // absolute seconds
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // rad/s, body (IMU) frame
+  double time = 0.0;                                              // absolute seconds
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();     // rad/s, body (IMU) frame
   Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();  // specific force, m/s^2
 };
 

@@ -11,9 +11,9 @@ struct ScanPoint {
   float y = 0.f;
   float z = 0.f;
   float intensity = 0.f;
-  double time = 0.0;    // seconds since Scan::start_time (>= 0)
-  uint32_t index = 0;   // position in the input message (row-major for organised clouds)
-  uint16_t ring = 0;    // laser / line id; 0 when the input has none
+  double time = 0.0;   // seconds since Scan::start_time (>= 0)
+  uint32_t index = 0;  // position in the input message (row-major for organised clouds)
+  uint16_t ring = 0;   // laser / line id; 0 when the input has none
 };
 
 struct Scan {

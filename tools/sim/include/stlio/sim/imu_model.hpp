@@ -28,8 +28,8 @@ struct ImuTruth {  // what the noise-free sensor would read, and the biases adde
 // Samples at t = k / rate for k = 0 .. while t <= duration; times relative to the sequence start.
 // Accelerations in SI (conversion to g happens at the writer). `truths` (optional) gets the bias
 // of every sample.
-std::vector<ImuSample> simulateImu(const Trajectory& trajectory, const ImuSpec& spec,
-                                   uint64_t seed, std::vector<ImuTruth>* truths = nullptr);
+std::vector<ImuSample> simulateImu(const Trajectory& trajectory, const ImuSpec& spec, uint64_t seed,
+                                   std::vector<ImuTruth>* truths = nullptr);
 
 // Gravity in the simulated world frame (z up).
 inline Eigen::Vector3d worldGravity() { return {0, 0, -kStandardGravity}; }

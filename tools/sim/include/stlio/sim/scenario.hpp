@@ -17,7 +17,7 @@ struct Scenario {
   std::string name = "unnamed";
   std::string description;
   uint64_t seed = 1;
-  double duration = 60.0;           // s
+  double duration = 60.0;                    // s
   int64_t start_ns = 1700000000000000000LL;  // absolute time of the first sample
   SensorSpec sensor;
   ImuSpec imu;

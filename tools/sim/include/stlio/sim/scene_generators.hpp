@@ -14,19 +14,19 @@ namespace stlio::sim {
 struct StreetSpec {
   Eigen::Vector2d start = {-20, 0};  // centre line start; the street runs along +x
   double length = 200;
-  double half_width = 8;             // kerb to kerb / 2; buildings stand beyond the sidewalk
+  double half_width = 8;  // kerb to kerb / 2; buildings stand beyond the sidewalk
   double sidewalk = 3;
-  double pole_spacing = 15;          // 0: none
-  double tree_spacing = 20;          // 0: none
-  double parked_car_share = 0.4;     // share of kerb length with parked cars
-  double cross_street_every = 80;    // m between side streets (gaps in the buildings); 0: none
+  double pole_spacing = 15;        // 0: none
+  double tree_spacing = 20;        // 0: none
+  double parked_car_share = 0.4;   // share of kerb length with parked cars
+  double cross_street_every = 80;  // m between side streets (gaps in the buildings); 0: none
 };
 void generateStreet(const StreetSpec& spec, uint64_t seed, std::vector<StaticPrimitive>* out);
 
 struct TunnelSpec {
   Eigen::Vector2d start = {0, 0};  // entrance centre; the tunnel runs along +x
   double length = 600, width = 10, height = 6, wall_thickness = 0.5;
-  double feature_spacing = 0;      // small wall fixtures every N m (0: perfectly featureless)
+  double feature_spacing = 0;  // small wall fixtures every N m (0: perfectly featureless)
 };
 void generateTunnel(const TunnelSpec& spec, std::vector<StaticPrimitive>* out);
 
@@ -43,7 +43,7 @@ MovingObject objectOfKind(const std::string& kind);  // throws std::invalid_argu
 struct CrowdSpec {
   int count = 20;
   double radius_min = 1.5, radius_max = 7;  // distance from the sensor
-  double wander = 0.6;                     // m of slow relative wander
+  double wander = 0.6;                      // m of slow relative wander
 };
 void generateCrowd(const CrowdSpec& spec, uint64_t seed, std::vector<MovingObject>* out);
 

@@ -23,25 +23,25 @@ enum class CloudFormat {
 struct SensorSpec {
   SensorModel model = SensorModel::kVlp16;
   std::string name = "vlp16";
-  double rate = 10.0;          // sweeps per second
-  double range_min = 0.5;      // m; closer returns are lost (blind zone)
-  double range_max = 100.0;    // m
-  double range_sigma = 0.02;   // m, Gaussian range noise
-  double dropout = 0.005;      // probability that a ray with a surface returns nothing
-  int columns = 1024;          // Ouster horizontal resolution (512, 1024, 2048)
+  double rate = 10.0;         // sweeps per second
+  double range_min = 0.5;     // m; closer returns are lost (blind zone)
+  double range_max = 100.0;   // m
+  double range_sigma = 0.02;  // m, Gaussian range noise
+  double dropout = 0.005;     // probability that a ray with a surface returns nothing
+  int columns = 1024;         // Ouster horizontal resolution (512, 1024, 2048)
   CloudFormat format = CloudFormat::kVelodyne;
   Eigen::Isometry3d body_T_lidar = Eigen::Isometry3d::Identity();  // LiDAR pose in IMU frame
   std::string points_topic = "/velodyne_points";
   std::string imu_topic = "/imu/data";
   std::string frame_id = "velodyne";
-  bool imu_in_g = false;       // Livox built-in IMUs report g
+  bool imu_in_g = false;  // Livox built-in IMUs report g
 };
 
 struct Firing {
-  double time = 0;                // s since sweep start
-  Eigen::Vector3d direction;      // unit, LiDAR frame
-  uint16_t ring = 0;              // Velodyne: 0 = lowest beam; Ouster: row, 0 = top; Livox: line
-  uint32_t column = 0;            // Ouster column (organised layout)
+  double time = 0;            // s since sweep start
+  Eigen::Vector3d direction;  // unit, LiDAR frame
+  uint16_t ring = 0;          // Velodyne: 0 = lowest beam; Ouster: row, 0 = top; Livox: line
+  uint32_t column = 0;        // Ouster column (organised layout)
 };
 
 SensorModel parseSensorModel(const std::string& name);  // throws std::invalid_argument

@@ -18,8 +18,14 @@ struct SurfaceHit {
 struct Aabb {
   Eigen::Vector3d min = Eigen::Vector3d::Constant(1e300);
   Eigen::Vector3d max = Eigen::Vector3d::Constant(-1e300);
-  void extend(const Aabb& o) { min = min.cwiseMin(o.min); max = max.cwiseMax(o.max); }
-  void extend(const Eigen::Vector3d& p) { min = min.cwiseMin(p); max = max.cwiseMax(p); }
+  void extend(const Aabb& o) {
+    min = min.cwiseMin(o.min);
+    max = max.cwiseMax(o.max);
+  }
+  void extend(const Eigen::Vector3d& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
   Eigen::Vector3d center() const { return 0.5 * (min + max); }
   // Slab test; true when the ray meets the box within (0, max_range).
   bool hit(const Ray& ray, const Eigen::Vector3d& inverse_direction, double max_range) const;

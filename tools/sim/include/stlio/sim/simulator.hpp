@@ -27,11 +27,13 @@ struct SimSummary {
   uint64_t rays = 0;
   uint64_t published_points = 0;  // points in the published clouds (NaN non-returns included)
   uint64_t returned_points = 0;
-  uint64_t dynamic_points = 0;    // returns from moving objects
+  uint64_t dynamic_points = 0;  // returns from moving objects
   double path_length = 0;
-  double seconds = 0;             // wall-clock generation time
+  double seconds = 0;  // wall-clock generation time
   double pointsPerScan() const { return scans ? double(published_points) / scans : 0; }
-  double dynamicShare() const { return returned_points ? double(dynamic_points) / returned_points : 0; }
+  double dynamicShare() const {
+    return returned_points ? double(dynamic_points) / returned_points : 0;
+  }
 };
 
 // progress(fraction) is called after every scan written. Throws std::runtime_error on I/O errors.

@@ -15,7 +15,7 @@ class World;
 struct RayReturn {
   Firing firing;
   bool returned = false;
-  Eigen::Vector3f point = Eigen::Vector3f::Zero();  // measured, LiDAR frame (noise included)
+  Eigen::Vector3f point = Eigen::Vector3f::Zero();        // measured, LiDAR frame (noise included)
   Eigen::Vector3d world_point = Eigen::Vector3d::Zero();  // the measured point in the world
   float intensity = 0;
   uint8_t reflectivity = 0;
@@ -24,8 +24,8 @@ struct RayReturn {
 
 struct SimulatedSweep {
   uint64_t index = 0;
-  double start_time = 0;  // s since sequence start
-  double end_time = 0;    // time of the last firing
+  double start_time = 0;        // s since sequence start
+  double end_time = 0;          // time of the last firing
   std::vector<RayReturn> rays;  // driver order
 };
 
