@@ -14,9 +14,9 @@ stlio_add_test(test_eval_files
   SOURCES
     eval_test_files.cpp
     run_program.cpp
-    test_cloud_fields.cpp
     test_label_files.cpp
     test_map_files.cpp
+    test_plot_window.cpp
     test_cli.cpp
   LIBS stlio_eval nlohmann_json::nlohmann_json)
 target_compile_definitions(test_eval_files PRIVATE

@@ -109,3 +109,51 @@ TEST_CASE("scans without a common stamp and missing topics are clear errors") {
                     Catch::Contains("has no topic /stlio/labels") &&
                         Catch::Contains("/gt/labels (sensor_msgs/PointCloud2)"));
 }
+
+TEST_CASE("an unusable label cloud is an error naming the bag, the scan and the fields") {
+  const auto dir = stlio::eval::test::freshDir("label_files_fields");
+  const std::string out_bag = (dir / "outputs.bag").string();
+  const std::string gt_bag = (dir / "gt_labels.bag").string();
+  // Writes `gt` as the only ground-truth scan (the ground truth is read first) and returns the
+  // evaluator's message.
+  const auto messageFor = [&](const stlio::io::PointCloud2Message& gt) {
+    {
+      stlio::io::BagWriter out(out_bag);
+      stlio::io::BagWriter gt_writer(gt_bag);
+      gt_writer.write("/gt/labels", kT0, gt);
+      out.write("/stlio/labels", kT0, stlio::eval::test::outputLabelCloud(kT0, {{0, 0, 0, 0, 0}}));
+    }
+    try {
+      stlio::eval::evaluateLabelFiles(out_bag, gt_bag);
+    } catch (const stlio::eval::LabelError& e) {
+      return std::string(e.what());
+    }
+    FAIL("expected a LabelError");
+    return std::string();
+  };
+  const std::string scan = "stamp 1700000000.000000000 s of " + gt_bag;
+  stlio::io::PointCloud2Message cloud = stlio::eval::test::gtLabelCloud(kT0, {{0, 0, 0, 0, 0}});
+
+  SECTION("no label field") {
+    cloud.fields[3].name = "class";
+    CHECK_THAT(messageFor(cloud),
+               Catch::Contains(scan) && Catch::Contains("no field `label`") &&
+                   Catch::Contains("x:float32@0 y:float32@4 z:float32@8 class:uint8@12"));
+  }
+  SECTION("a float label field") {
+    cloud.fields[3].datatype = static_cast<uint8_t>(stlio::io::PointFieldType::kFloat32);
+    cloud.fields[4].offset = 16;  // after the now 4-byte label
+    cloud.point_step = 18;
+    cloud.row_step = 18;
+    cloud.data.resize(18);
+    CHECK_THAT(messageFor(cloud), Catch::Contains(scan) &&
+                                      Catch::Contains("field `label` must be an integer type") &&
+                                      Catch::Contains("label:float32@12"));
+  }
+  SECTION("a layout io::CloudLayout refuses") {
+    cloud.data.resize(10);
+    CHECK_THAT(messageFor(cloud), Catch::Contains(scan) && Catch::Contains("label:uint8@12") &&
+                                      Catch::Contains("data size 10 bytes") &&
+                                      Catch::Contains("(truncated cloud)"));
+  }
+}

@@ -39,6 +39,7 @@ stlio_add_test(test_io
     test_luminar.cpp
     test_decode_malformed.cpp
     test_decode_synthetic.cpp
+    test_cloud_layout.cpp
     test_bag_roundtrip.cpp
     test_tum_pcd.cpp
   LIBS stlio_io)

@@ -21,7 +21,6 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_library(stlio_eval STATIC
-  src/cloud_fields.cpp
   src/trajectory_files.cpp
   src/label_files.cpp
   src/map_files.cpp
@@ -29,6 +28,7 @@ add_library(stlio_eval STATIC
   src/report_json.cpp
   src/report_table.cpp
   src/plot.cpp
+  src/plot_window.cpp
 )
 target_link_libraries(stlio_eval
   PUBLIC stlio_eval_metrics stlio_io

@@ -7,6 +7,8 @@ add_library(stlio_io STATIC
   src/messages.cpp
   src/cloud_build.cpp
   src/cloud_layout.cpp
+  src/field_access.cpp
+  src/field_description.cpp
   src/time_convention.cpp
   src/azimuth_time.cpp
   src/point_cloud_decode.cpp

@@ -3,11 +3,12 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
-#include "stlio/eval/cloud_fields.hpp"
 #include "stlio/io/bag.hpp"
+#include "stlio/io/cloud_layout.hpp"
 
 namespace stlio::eval {
 namespace {
@@ -32,22 +33,52 @@ struct GtScan {
   std::vector<Eigen::Vector3f> xyz;
 };
 
-std::vector<Eigen::Vector3f> readXyz(const io::PointCloud2Message& cloud, const std::string& name) {
-  const CloudField x(cloud, "x", name);
-  const CloudField y(cloud, "y", name);
-  const CloudField z(cloud, "z", name);
-  std::vector<Eigen::Vector3f> out(cloudPointCount(cloud));
+// The evaluator reads clouds through io's CloudLayout, as the decoder does. Its errors are
+// rethrown naming the scan (bag and header stamp) and the fields found: a DecodeError alone would
+// not say which of a bag's thousands of scans is bad.
+std::string withFields(const std::string& name, const io::PointCloud2Message& cloud) {
+  return name + " (fields: " + io::describeFields(cloud) + ")";
+}
+
+io::CloudLayout layoutOf(const io::PointCloud2Message& cloud, const std::string& name) {
+  try {
+    return io::CloudLayout(cloud);
+  } catch (const io::DecodeError& e) {
+    throw LabelError(withFields(name, cloud) + ": " + e.what());
+  }
+}
+
+// Labels and object ids are integers by contract: a float field means a wrong cloud.
+io::FieldAccess integerField(const io::CloudLayout& layout, const io::PointCloud2Message& cloud,
+                             const std::string& field, const std::string& name) {
+  const std::optional<io::FieldAccess> access = layout.field(field);
+  if (!access) throw LabelError(withFields(name, cloud) + " has no field `" + field + "`");
+  if (!access->isInteger()) {
+    throw LabelError(name + ": field `" + field +
+                     "` must be an integer type (fields: " + io::describeFields(cloud) + ")");
+  }
+  return *access;
+}
+
+std::vector<Eigen::Vector3f> readXyz(const io::CloudLayout& layout) {
+  // CloudLayout guarantees x, y and z.
+  const io::FieldAccess x = *layout.field("x");
+  const io::FieldAccess y = *layout.field("y");
+  const io::FieldAccess z = *layout.field("z");
+  std::vector<Eigen::Vector3f> out(layout.pointCount());
   for (size_t i = 0; i < out.size(); ++i) {
-    out[i] = Eigen::Vector3d(x.asDouble(i), y.asDouble(i), z.asDouble(i)).cast<float>();
+    const uint8_t* p = layout.point(i);
+    out[i] = Eigen::Vector3f(x.asFloat(p), y.asFloat(p), z.asFloat(p));
   }
   return out;
 }
 
-std::vector<uint8_t> readLabels(const io::PointCloud2Message& cloud, const std::string& name) {
-  const CloudField field = integerField(cloud, "label", name);
-  std::vector<uint8_t> out(cloudPointCount(cloud));
+std::vector<uint8_t> readLabels(const io::CloudLayout& layout, const io::PointCloud2Message& cloud,
+                                const std::string& name) {
+  const io::FieldAccess field = integerField(layout, cloud, "label", name);
+  std::vector<uint8_t> out(layout.pointCount());
   for (size_t i = 0; i < out.size(); ++i) {
-    const int64_t v = field.asInteger(i);
+    const int64_t v = field.asInt64(layout.point(i));
     if (v < 0 || v > 255) {
       throw LabelError(name + ", point " + std::to_string(i) + ": label " + std::to_string(v));
     }
@@ -56,12 +87,14 @@ std::vector<uint8_t> readLabels(const io::PointCloud2Message& cloud, const std::
   return out;
 }
 
-std::vector<uint16_t> readObjectIds(const io::PointCloud2Message& cloud, const std::string& name) {
-  if (!CloudField::exists(cloud, "object_id")) return {};
-  const CloudField field = integerField(cloud, "object_id", name);
-  std::vector<uint16_t> out(cloudPointCount(cloud));
+// Optional: empty when the cloud has no object_id field.
+std::vector<uint16_t> readObjectIds(const io::CloudLayout& layout,
+                                    const io::PointCloud2Message& cloud, const std::string& name) {
+  if (!layout.has("object_id")) return {};
+  const io::FieldAccess field = integerField(layout, cloud, "object_id", name);
+  std::vector<uint16_t> out(layout.pointCount());
   for (size_t i = 0; i < out.size(); ++i) {
-    const int64_t v = field.asInteger(i);
+    const int64_t v = field.asInt64(layout.point(i));
     out[i] = v < 0 || v > 65535 ? 0 : static_cast<uint16_t>(v);
   }
   return out;
@@ -116,7 +149,9 @@ LabelFileMetrics evaluateLabelFiles(const std::string& output_bag, const std::st
     io::BagHandlers handlers;
     handlers.cloud = [&](const std::string&, int64_t, const io::PointCloud2Message& cloud) {
       const std::string name = scanName(gt_bag, cloud.header.stamp_ns);
-      GtScan scan{readLabels(cloud, name), readObjectIds(cloud, name), readXyz(cloud, name)};
+      const io::CloudLayout layout = layoutOf(cloud, name);
+      GtScan scan{readLabels(layout, cloud, name), readObjectIds(layout, cloud, name),
+                  readXyz(layout)};
       result.object_ids = result.object_ids || !scan.object_ids.empty();
       if (!gt_scans.emplace(cloud.header.stamp_ns, std::move(scan)).second) {
         throw LabelError(name + ": two ground-truth scans with this stamp");
@@ -146,7 +181,8 @@ LabelFileMetrics evaluateLabelFiles(const std::string& output_bag, const std::st
         ++result.output_only_scans;
         return;
       }
-      const std::vector<uint8_t> labels = readLabels(cloud, name);
+      const io::CloudLayout layout = layoutOf(cloud, name);
+      const std::vector<uint8_t> labels = readLabels(layout, cloud, name);
       const GtScan& gt = it->second;
       if (labels.size() != gt.labels.size()) {
         throw LabelError(name + ": " + std::to_string(labels.size()) +
@@ -154,7 +190,7 @@ LabelFileMetrics evaluateLabelFiles(const std::string& output_bag, const std::st
                          " in the ground truth " + gt_bag);
       }
       acc.addScan(name, gt.labels, labels, gt.object_ids);
-      const std::vector<Eigen::Vector3f> xyz = readXyz(cloud, name);
+      const std::vector<Eigen::Vector3f> xyz = readXyz(layout);
       for (size_t i = 0; i < xyz.size(); ++i) {
         result.xyz_mismatch_points += sameXyz(xyz[i], gt.xyz[i], options.xyz_tolerance) ? 0 : 1;
       }

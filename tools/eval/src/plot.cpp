@@ -10,6 +10,8 @@
 #include <fstream>
 #include <vector>
 
+#include "stlio/eval/plot_window.hpp"
+
 namespace stlio::eval {
 namespace {
 
@@ -51,21 +53,30 @@ void writeData(const TrajectoryMetrics& m, const fs::path& dir) {
   }
 }
 
+// Left: the top view at one scale on both axes in a square window (plot_window.hpp), its legend
+// above the panel where it cannot cover the curves. Right: the position error over time.
 void writeScript(const TrajectoryMetrics& m, const fs::path& dir) {
+  const TopViewWindow w = topViewWindow(m.gt_positions, m.aligned_positions);
   std::ofstream s(dir / "plot.gp");
-  s.precision(4);
   s << "set terminal pngcairo size 1600,800 font 'sans,11'\n"
        "set output 'plot.png'\n"
        "set multiplot layout 1,2\n"
-       "set grid\n"
-       "set title 'top view (x-y)'\n"
+       "set grid\n";
+
+  s.precision(10);  // the window's bounds may be large map coordinates
+  s << "set title 'top view (x-y)'\n"
        "set xlabel 'x [m]'\n"
        "set ylabel 'y [m]'\n"
-       "set size ratio -1\n"
-       "set key top left\n"
+       "set size ratio -1\n";
+  s << "set xrange [" << w.x_min << ":" << w.x_max << "]\n";
+  s << "set yrange [" << w.y_min << ":" << w.y_max << "]\n";
+  s << "set key outside top center horizontal\n"
        "plot 'path.dat' using 1:2 with lines lw 2 lc rgb '#606060' title 'ground truth', \\\n"
-       "     'path.dat' using 3:4 with lines lw 1.5 lc rgb '#d62728' title 'estimate (aligned)'\n"
-       "set size noratio\n"
+       "     'path.dat' using 3:4 with lines lw 1.5 lc rgb '#d62728' title 'estimate (aligned)'\n";
+
+  s.precision(4);
+  s << "set size noratio\n"
+       "set autoscale xy\n"
        "set title 'position error after alignment (ATE RMSE "
     << m.ate.rmse << " m)'\n"
     << "set xlabel 'time since first matched pose [s]'\n"

@@ -1,12 +1,11 @@
-#include "cloud_layout.hpp"
+// Validation of a PointCloud2 layout: everything the per-point reads rely on is checked here.
+#include "stlio/io/cloud_layout.hpp"
 
-#include <cmath>
 #include <set>
 
-#include "stlio/io/cloud_build.hpp"
-#include "stlio/io/point_cloud_decode.hpp"
+#include "stlio/io/cloud_build.hpp"  // detail::hostIsBigEndian
 
-namespace stlio::io::detail {
+namespace stlio::io {
 namespace {
 
 uint64_t fieldEnd(const PointField& field) {
@@ -78,66 +77,14 @@ void checkSizes(const PointCloud2Message& cloud) {
 
 }  // namespace
 
-double FieldAccess::asDouble(const uint8_t* point) const {
-  switch (static_cast<PointFieldType>(datatype_)) {
-    case PointFieldType::kInt8:
-      return load<int8_t>(point);
-    case PointFieldType::kUInt8:
-      return load<uint8_t>(point);
-    case PointFieldType::kInt16:
-      return load<int16_t>(point);
-    case PointFieldType::kUInt16:
-      return load<uint16_t>(point);
-    case PointFieldType::kInt32:
-      return load<int32_t>(point);
-    case PointFieldType::kUInt32:
-      return load<uint32_t>(point);
-    case PointFieldType::kFloat32:
-      return load<float>(point);
-    case PointFieldType::kFloat64:
-      return load<double>(point);
-  }
-  return 0.0;  // unreachable: CloudLayout rejected unknown codes
-}
-
-int64_t FieldAccess::asInt64(const uint8_t* point) const {
-  switch (static_cast<PointFieldType>(datatype_)) {
-    case PointFieldType::kInt8:
-      return load<int8_t>(point);
-    case PointFieldType::kUInt8:
-      return load<uint8_t>(point);
-    case PointFieldType::kInt16:
-      return load<int16_t>(point);
-    case PointFieldType::kUInt16:
-      return load<uint16_t>(point);
-    case PointFieldType::kInt32:
-      return load<int32_t>(point);
-    case PointFieldType::kUInt32:
-      return load<uint32_t>(point);
-    case PointFieldType::kFloat32:
-      return std::llround(load<float>(point));
-    case PointFieldType::kFloat64:
-      return std::llround(load<double>(point));
-  }
-  return 0;
-}
-
-bool FieldAccess::isInteger() const {
-  return datatype_ != static_cast<uint8_t>(PointFieldType::kFloat32) &&
-         datatype_ != static_cast<uint8_t>(PointFieldType::kFloat64);
-}
-
-float FieldAccess::asFloat(const uint8_t* point) const {
-  if (datatype_ == static_cast<uint8_t>(PointFieldType::kFloat32)) return load<float>(point);
-  return static_cast<float>(asDouble(point));
-}
-
 CloudLayout::CloudLayout(const PointCloud2Message& cloud)
     : fields_(&cloud.fields),
       data_(cloud.data.data()),
+      width_(cloud.width),
+      height_(cloud.height),
       point_step_(cloud.point_step),
       row_step_(cloud.row_step),
-      swap_(cloud.is_bigendian != hostIsBigEndian()) {
+      swap_(cloud.is_bigendian != detail::hostIsBigEndian()) {
   checkFields(cloud);
   checkSizes(cloud);
 }
@@ -162,36 +109,4 @@ std::optional<FieldAccess> CloudLayout::firstField(std::initializer_list<const c
   return std::nullopt;
 }
 
-std::string fieldNames(const PointCloud2Message& cloud) {
-  if (cloud.fields.empty()) return "none";
-  std::string names;
-  for (const PointField& field : cloud.fields) {
-    if (!names.empty()) names += ", ";
-    names += field.name;
-  }
-  return names;
-}
-
-const char* datatypeName(uint8_t datatype) {
-  switch (static_cast<PointFieldType>(datatype)) {
-    case PointFieldType::kInt8:
-      return "int8";
-    case PointFieldType::kUInt8:
-      return "uint8";
-    case PointFieldType::kInt16:
-      return "int16";
-    case PointFieldType::kUInt16:
-      return "uint16";
-    case PointFieldType::kInt32:
-      return "int32";
-    case PointFieldType::kUInt32:
-      return "uint32";
-    case PointFieldType::kFloat32:
-      return "float32";
-    case PointFieldType::kFloat64:
-      return "float64";
-  }
-  return "unknown";
-}
-
-}  // namespace stlio::io::detail
+}  // namespace stlio::io

@@ -9,7 +9,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "cloud_layout.hpp"
+#include "stlio/io/cloud_layout.hpp"
 #include "stlio/io/pcd.hpp"
 #include "stlio/io/point_cloud_decode.hpp"
 
@@ -103,11 +103,11 @@ PcdCloud readPcd(const std::string& path) {
   out.width = msg.width;
   out.height = msg.height;
   try {
-    const detail::CloudLayout layout(msg);
-    const detail::FieldAccess fx = *layout.field("x");
-    const detail::FieldAccess fy = *layout.field("y");
-    const detail::FieldAccess fz = *layout.field("z");
-    const std::optional<detail::FieldAccess> fi = layout.field("intensity");
+    const CloudLayout layout(msg);
+    const FieldAccess fx = *layout.field("x");
+    const FieldAccess fy = *layout.field("y");
+    const FieldAccess fz = *layout.field("z");
+    const std::optional<FieldAccess> fi = layout.field("intensity");
     out.has_intensity = fi.has_value();
     out.points.reserve(size_t{msg.width} * msg.height);
     for (uint32_t row = 0; row < msg.height; ++row) {

@@ -4,15 +4,12 @@
 #include <optional>
 
 #include "azimuth_time.hpp"
-#include "cloud_layout.hpp"
+#include "stlio/io/cloud_layout.hpp"
 #include "stlio/io/point_cloud_decode.hpp"
 #include "sweep_time.hpp"
 
 namespace stlio::io {
 namespace {
-
-using detail::CloudLayout;
-using detail::FieldAccess;
 
 constexpr double kTwoPi = 6.28318530717958647692;
 // `timestamp` values above this are nanoseconds: 1e12 s is ~31,700 years, 1e12 ns is 17 minutes
@@ -54,7 +51,7 @@ TimeConvention resolveConvention(const PointCloud2Message& cloud, const CloudLay
     if (name != nullptr && !layout.has(name)) {
       throw DecodeError(std::string("time convention '") + toString(convention) +
                         "' needs field '" + name +
-                        "', which the cloud lacks (fields: " + detail::fieldNames(cloud) + ")");
+                        "', which the cloud lacks (fields: " + fieldNames(cloud) + ")");
     }
   }
   return convention;

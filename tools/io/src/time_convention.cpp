@@ -3,7 +3,7 @@
 #include <cctype>
 #include <stdexcept>
 
-#include "cloud_layout.hpp"
+#include "stlio/io/cloud_layout.hpp"
 #include "stlio/io/point_cloud_decode.hpp"
 
 namespace stlio::io {
@@ -62,7 +62,7 @@ TimeConvention detectTimeConvention(const PointCloud2Message& cloud, bool allow_
   if (hasField(cloud, "offset_time")) return TimeConvention::kOffsetTime;
   if (hasField(cloud, "time")) return TimeConvention::kTimeSeconds;
   if (allow_azimuth_time) return TimeConvention::kAzimuth;
-  throw DecodeError("cloud has no per-point time field (fields: " + detail::fieldNames(cloud) +
+  throw DecodeError("cloud has no per-point time field (fields: " + fieldNames(cloud) +
                     "); set time convention to one of time, t, offset_time, timestamp, "
                     "time_sec_nsec, or enable azimuth reconstruction");
 }

@@ -27,9 +27,10 @@ struct LabelFileMetrics {
   bool object_ids = false;  // the ground truth carried object_id
 };
 
-// Throws std::runtime_error (LabelError, CloudFieldError or io::BagError) naming the file and the
-// scan: unreadable bag, missing topic, missing fields, different point counts, duplicate stamps,
-// no scan in common (the message gives both stamp ranges).
+// Throws std::runtime_error (LabelError or io::BagError) naming the file and the scan: unreadable
+// bag, missing topic, a cloud io::CloudLayout rejects, missing or non-integer label fields,
+// different point counts, duplicate stamps, no scan in common (the message gives both stamp
+// ranges).
 LabelFileMetrics evaluateLabelFiles(const std::string& output_bag, const std::string& gt_bag,
                                     const LabelFileOptions& options = {});
 
