@@ -42,6 +42,7 @@ stlio_add_test(test_io
     test_cloud_layout.cpp
     test_bag_roundtrip.cpp
     test_tum_pcd.cpp
+    test_imu_convert.cpp
   LIBS stlio_io)
 add_dependencies(test_io stlio_io_reference_data)
 target_compile_definitions(test_io PRIVATE
