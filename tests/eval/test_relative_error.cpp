@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "make_pose.hpp"
+
 #include "stlio/eval/relative_error.hpp"
 
 namespace {
@@ -9,14 +11,7 @@ namespace {
 using stlio::eval::Pose;
 using stlio::eval::Trajectory;
 
-Pose makePose(double t, const Eigen::Vector3d& p,
-              const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
-  Pose pose;
-  pose.time = t;
-  pose.position = p;
-  pose.orientation = q;
-  return pose;
-}
+using stlio::eval::test::makePose;
 
 }  // namespace
 

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "make_pose.hpp"
+
 #include "stlio/eval/trajectory_metrics.hpp"
 
 namespace {
@@ -9,14 +11,7 @@ namespace {
 using stlio::eval::Pose;
 using stlio::eval::Trajectory;
 
-Pose makePose(double t, const Eigen::Vector3d& p,
-              const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
-  Pose pose;
-  pose.time = t;
-  pose.position = p;
-  pose.orientation = q;
-  return pose;
-}
+using stlio::eval::test::makePose;
 
 Pose transformed(const Eigen::Isometry3d& t, const Pose& p) {
   return makePose(p.time, t * p.position, Eigen::Quaterniond(t.linear() * p.orientation));
