@@ -1,8 +1,23 @@
 # stlio_core: the estimator. Plain data in, plain data out: no DDS, no bags, no YAML.
+find_package(tsl-robin-map REQUIRED)
+
+# The voxel map's sources are listed in their own file (sets STLIO_VOXEL_MAP_SOURCES / _LIBS).
+include(${CMAKE_CURRENT_SOURCE_DIR}/voxel_map_sources.cmake OPTIONAL)
+
 add_library(stlio_core STATIC
   src/imu.cpp
   src/imu_init.cpp
   src/strapdown.cpp
+  src/so3.cpp
+  src/filter_state.cpp
+  src/imu_propagation.cpp
+  src/undistort.cpp
+  src/voxel_downsample.cpp
+  src/iekf_update.cpp
+  src/lio.cpp
+  ${STLIO_VOXEL_MAP_SOURCES}
 )
-target_include_directories(stlio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stlio_core PUBLIC Eigen3::Eigen PRIVATE stlio_warnings)
+target_include_directories(stlio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(stlio_core PUBLIC Eigen3::Eigen PRIVATE tsl::robin_map
+                      ${STLIO_VOXEL_MAP_LIBS} stlio_warnings)

@@ -1,14 +1,6 @@
 #include "stlio/core/strapdown.hpp"
 
-#include <Eigen/Geometry>
-
 namespace stlio {
-
-Eigen::Matrix3d expSo3(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-}
 
 void integrate(NavState& s, const ImuSample& a, const ImuSample& b, const ImuBiases& biases,
                const Eigen::Vector3d& gravity) {

@@ -1,1 +1,4 @@
-stlio_add_test(test_core SOURCES test_imu_units.cpp test_imu_init.cpp LIBS stlio_core)
+include(${CMAKE_CURRENT_SOURCE_DIR}/voxel_map_tests.cmake OPTIONAL)
+stlio_add_test(test_core
+  SOURCES test_imu_units.cpp test_imu_init.cpp test_filter_pieces.cpp ${STLIO_VOXEL_MAP_TESTS}
+  LIBS stlio_core)

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include "stlio/core/imu.hpp"
+#include "stlio/core/so3.hpp"
 
 namespace stlio {
 
@@ -21,8 +22,5 @@ struct ImuBiases {
 // Advances `state` from sample a to sample b (a.time == state.time is assumed).
 void integrate(NavState& state, const ImuSample& a, const ImuSample& b, const ImuBiases& biases,
                const Eigen::Vector3d& gravity);
-
-// Rotation matrix of a rotation vector (exponential map of so(3)).
-Eigen::Matrix3d expSo3(const Eigen::Vector3d& rotation_vector);
 
 }  // namespace stlio

@@ -1,0 +1,102 @@
+#pragma once
+// The LiDAR-inertial odometry pipeline: IMU initialisation and propagation, undistortion to scan
+// end, voxel downsampling, IEKF point-to-plane registration against the voxel map, map update.
+// Plain data in (IMU samples, scans), plain data out (one result per scan).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "stlio/core/imu.hpp"
+#include "stlio/core/imu_init.hpp"
+#include "stlio/core/scan.hpp"
+#include "stlio/core/voxel_map.hpp"
+
+namespace stlio {
+
+// Per-point labels of the output contract (DESIGN.md).
+enum PointLabel : uint8_t { kStatic = 0, kDynamic = 1, kUnreliable = 2, kFiltered = 3 };
+
+struct LioConfig {
+  Eigen::Isometry3d body_T_lidar = Eigen::Isometry3d::Identity();  // LiDAR pose in IMU frame
+  // Preprocessing (LiDAR frame).
+  double min_range = 0.5;         // m; closer points are FILTERED (blind zone: platform, operator)
+  double max_range = 100.0;       // m; farther points are FILTERED
+  double downsample_voxel = 0.5;  // m, edge of the downsampling grid
+  // Measurement noise.
+  double range_sigma = 0.02;      // m
+  double bearing_sigma = 0.0017;  // rad (~0.1 deg)
+  // IMU noise, continuous-time densities.
+  double gyro_noise = 1e-3;       // rad/s/sqrt(Hz)
+  double accel_noise = 1e-2;      // m/s^2/sqrt(Hz)
+  double gyro_bias_walk = 1e-4;   // rad/s^2/sqrt(Hz)
+  double accel_bias_walk = 1e-3;  // m/s^3/sqrt(Hz)
+  ImuInitOptions init;
+  // Registration.
+  int max_iterations = 5;
+  double convergence_rotation = 1e-4;     // rad: an iterate step below both ends the loop
+  double convergence_translation = 1e-3;  // m
+  int min_matches = 20;           // fewer matched points: the scan does not update the state
+  VoxelMapConfig map;
+};
+
+enum class LioState { kInitialising, kTracking, kDegraded };
+const char* toString(LioState state);
+
+struct StageTimes {  // wall-clock ms per stage of one scan
+  double propagate = 0, undistort = 0, downsample = 0, registration = 0, map_update = 0;
+  double total() const { return propagate + undistort + downsample + registration + map_update; }
+};
+
+struct ScanResult {
+  int64_t header_stamp_ns = 0;  // the input scan's header stamp
+  double time = 0;              // absolute s of the pose: the scan's last point
+  bool has_pose = false;        // false while initialising
+  LioState state = LioState::kInitialising;
+  Eigen::Isometry3d world_T_body = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // world frame
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // body frame, bias-corrected
+  Eigen::Matrix<double, 6, 6> pose_cov = Eigen::Matrix<double, 6, 6>::Identity();  // rot, pos
+  std::vector<uint8_t> labels;  // one per input point (Scan::input_point_count), input order
+  // Degeneracy: smallest eigenvalue of the rotation / position blocks of the update's
+  // information matrix (H^T R^-1 H); small = weakly constrained directions.
+  double degeneracy_rotation = 0, degeneracy_position = 0;
+  int iterations = 0;
+  int downsampled_points = 0;
+  int matched_points = 0;
+  StageTimes times;
+  std::string message;  // why a scan was not used, initialisation fallback, ...
+};
+
+class Lio {
+ public:
+  explicit Lio(const LioConfig& config);
+  ~Lio();
+  Lio(const Lio&) = delete;
+  Lio& operator=(const Lio&) = delete;
+
+  // SI units (io::toImuSample), non-decreasing time. Samples older than the last one are ignored
+  // and counted.
+  void addImu(const ImuSample& sample);
+  // Scans are processed in arrival order once IMU data covers their last point.
+  void addScan(Scan scan);
+  // True when the oldest queued scan can be processed now.
+  bool ready() const;
+  // Processes the oldest queued scan (call only when ready()).
+  ScanResult processNext();
+  // Processes the remaining scans that IMU data covers, e.g. at the end of a recording; scans
+  // that can never be covered are returned without a pose and with a message.
+  std::vector<ScanResult> flush();
+
+  size_t queuedScans() const;
+  const VoxelMap& map() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace stlio

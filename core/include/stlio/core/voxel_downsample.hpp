@@ -1,0 +1,20 @@
+#pragma once
+// Voxel-grid downsampling that keeps one real point per voxel (the one nearest the voxel centre,
+// so its time and measurement noise stay meaningful) and remembers, for every input point, which
+// kept point stands for it.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace stlio {
+
+struct Downsampled {
+  std::vector<uint32_t> kept;       // indices of the kept points in the input
+  std::vector<int32_t> represented_by;  // per input point: index into `kept`, -1 if skipped
+};
+
+// `mask` (optional, same size as points): only points with mask[i] != 0 take part.
+Downsampled voxelDownsample(const std::vector<Eigen::Vector3d>& points, double voxel,
+                            const std::vector<uint8_t>* mask = nullptr);
+
+}  // namespace stlio

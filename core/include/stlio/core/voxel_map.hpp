@@ -1,0 +1,73 @@
+#pragma once
+// Long-term map: hashed root voxels, each an octree that subdivides until its points are planar,
+// with plane parameters and their uncertainty propagated from per-point covariances (VoxelMap,
+// Yuan et al. 2022). Matching returns the most probable plane for a query point.
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace stlio {
+
+struct VoxelMapConfig {
+  double voxel_size = 1.0;         // root voxel edge, m
+  int max_layer = 3;               // octree depth below the root (0 = root only)
+  int min_points_to_fit = 5;       // points a node needs before a plane fit
+  double planarity_threshold = 0.01;  // smallest eigenvalue (m^2) below which a node is a plane
+  int max_points_per_plane = 1000; // a plane with this many points is frozen (no more refits)
+  size_t max_voxels = 200000;      // LRU cap on root voxels (least recently updated dropped)
+  double sigma_gate = 3.0;         // match gate: |distance| < sigma_gate * residual sigma
+};
+
+struct PointWithCov {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // world frame
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();    // world frame, m^2
+};
+
+struct Plane {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();  // of (normal, center)
+  double min_eigenvalue = 0;  // of the point scatter, m^2
+  // sqrt of the largest scatter eigenvalue, m: the plane's in-plane extent. match() ignores a
+  // plane for points farther than sigma_gate * radius from its centre along it (VoxelMap's gate),
+  // so a small patch does not claim the whole voxel.
+  double radius = 0;
+  int points = 0;
+};
+
+struct PlaneMatch {
+  Plane plane;
+  double distance = 0;        // signed, n . (p - c), m
+  double sigma = 0;           // std of the residual: plane and point uncertainty, m
+};
+
+// Fits a plane to points with covariances; std::nullopt when fewer than 3 points or the scatter
+// is not planar within `planarity_threshold`. Exposed for tests and for reuse.
+std::optional<Plane> fitPlane(const std::vector<PointWithCov>& points, double planarity_threshold);
+
+class VoxelMap {
+ public:
+  explicit VoxelMap(const VoxelMapConfig& config);
+  ~VoxelMap();
+  VoxelMap(VoxelMap&&) noexcept;
+  VoxelMap& operator=(VoxelMap&&) noexcept;
+
+  // Adds world points; new and changed nodes are refitted. Order-deterministic.
+  void insert(const std::vector<PointWithCov>& points);
+  // The most probable plane near p (its root voxel, and the neighbour voxel toward p's position
+  // in it when p lies near a face), gated by sigma_gate; std::nullopt when none.
+  std::optional<PlaneMatch> match(const PointWithCov& p) const;
+
+  size_t voxelCount() const;
+  size_t planeCount() const;
+  const VoxelMapConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace stlio

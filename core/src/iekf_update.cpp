@@ -1,0 +1,96 @@
+#include "stlio/core/iekf_update.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace stlio {
+namespace {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+struct NormalEquations {
+  Matrix6d HtWH = Matrix6d::Zero();  // over [rotation, position]
+  Vector6d HtWr = Vector6d::Zero();
+  int count = 0;
+};
+
+// Residuals r = n . (R p_b + t - c); dr/d(theta) = -n^T R [p_b]x, dr/dt = n^T. Accumulated in
+// point order, so the sums (and the whole filter) are bit-reproducible.
+NormalEquations linearise(const FilterState& x, const std::vector<RegistrationPoint>& points,
+                          const VoxelMap& map, const std::vector<uint8_t>& use,
+                          std::vector<uint8_t>& matched) {
+  NormalEquations ne;
+  for (size_t i = 0; i < points.size(); ++i) {
+    matched[i] = 0;
+    if (!use[i]) continue;
+    PointWithCov q;
+    q.point = x.rotation * points[i].body + x.position;
+    q.cov = x.rotation * points[i].body_cov * x.rotation.transpose();
+    const auto m = map.match(q);
+    if (!m) continue;
+    matched[i] = 1;
+    const Eigen::Vector3d& n = m->plane.normal;
+    Vector6d h;
+    h.head<3>() = -(n.transpose() * x.rotation * skew(points[i].body)).transpose();
+    h.tail<3>() = n;
+    const double w = 1.0 / (m->sigma * m->sigma);
+    ne.HtWH.noalias() += w * h * h.transpose();
+    ne.HtWr.noalias() += w * h * m->distance;
+    ++ne.count;
+  }
+  return ne;
+}
+
+double smallestEigenvalue(const Eigen::Matrix3d& m) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m, Eigen::EigenvaluesOnly).eigenvalues()(0);
+}
+
+}  // namespace
+
+IekfResult iekfUpdate(FilterState& state, const std::vector<RegistrationPoint>& points,
+                      const VoxelMap& map, const IekfOptions& options,
+                      const PointSelector& selector) {
+  IekfResult result;
+  const FilterState prior = state;
+  const Matrix18d prior_info = prior.cov.inverse();
+  FilterState x = prior;
+  std::vector<uint8_t> use(points.size(), 1);
+  result.matched_mask.assign(points.size(), 0);
+  Matrix18d A = prior_info;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    if (selector) {
+      std::fill(use.begin(), use.end(), 1);
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.linear() = x.rotation;
+      pose.translation() = x.position;
+      selector(it, pose, use);
+    }
+    const NormalEquations ne = linearise(x, points, map, use, result.matched_mask);
+    result.iterations = it + 1;
+    result.matched = ne.count;
+    if (ne.count < options.min_matches) {
+      state = prior;
+      return result;
+    }
+    // Gauss-Newton step on  |x [-] prior|^2_{P^-1} + sum r^2 / sigma^2  around the iterate.
+    A = prior_info;
+    A.topLeftCorner<6, 6>() += ne.HtWH;
+    Vector18d b = -prior_info * x.minus(prior);
+    b.head<6>() -= ne.HtWr;
+    const Vector18d delta = A.ldlt().solve(b);
+    x = x.plus(delta);
+    result.degeneracy_rotation = smallestEigenvalue(ne.HtWH.topLeftCorner<3, 3>());
+    result.degeneracy_position = smallestEigenvalue(ne.HtWH.bottomRightCorner<3, 3>());
+    if (delta.segment<3>(err::kRot).norm() < options.convergence_rotation &&
+        delta.segment<3>(err::kPos).norm() < options.convergence_translation)
+      break;
+  }
+  result.updated = true;
+  x.cov = A.inverse();
+  x.cov = 0.5 * (x.cov + x.cov.transpose());
+  state = x;
+  return result;
+}
+
+}  // namespace stlio

@@ -1,0 +1,248 @@
+#include "stlio/core/lio.hpp"
+
+#include <chrono>
+
+#include "stlio/core/filter_state.hpp"
+#include "stlio/core/iekf_update.hpp"
+#include "stlio/core/imu_propagation.hpp"
+#include "stlio/core/point_noise.hpp"
+#include "stlio/core/undistort.hpp"
+#include "stlio/core/voxel_downsample.hpp"
+
+namespace stlio {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+Matrix18d initialCovariance() {
+  Vector18d d;
+  d.segment<3>(err::kRot).setConstant(1e-4);
+  d.segment<3>(err::kPos).setConstant(1e-6);
+  d.segment<3>(err::kVel).setConstant(1e-4);
+  d.segment<3>(err::kGyroBias).setConstant(1e-6);
+  d.segment<3>(err::kAccelBias).setConstant(1e-3);
+  d.segment<3>(err::kGravity).setConstant(1e-6);
+  return d.asDiagonal();
+}
+
+}  // namespace
+
+const char* toString(LioState state) {
+  switch (state) {
+    case LioState::kInitialising: return "initialising";
+    case LioState::kTracking: return "tracking";
+    case LioState::kDegraded: return "degraded";
+  }
+  return "?";
+}
+
+struct Lio::Impl {
+  LioConfig config;
+  ImuNoise noise;
+  VoxelMap map;
+  FilterState state;
+  bool initialised = false;
+  std::deque<ImuSample> imu;  // front: the last sample at or before state.time once initialised
+  std::deque<Scan> scans;
+  uint64_t ignored_imu = 0;
+
+  explicit Impl(const LioConfig& c) : config(c), map(c.map) {
+    noise.gyro = c.gyro_noise;
+    noise.accel = c.accel_noise;
+    noise.gyro_bias_walk = c.gyro_bias_walk;
+    noise.accel_bias_walk = c.accel_bias_walk;
+  }
+
+  bool ready() const {
+    if (scans.empty() || imu.empty()) return false;
+    double needed = scans.front().end_time;
+    if (!initialised) needed = std::max(needed, imu.front().time + config.init.window);
+    return imu.back().time >= needed;
+  }
+
+  // Points of the scan inside [min_range, max_range]; the rest are FILTERED.
+  std::vector<uint8_t> rangeMask(const Scan& scan) const {
+    std::vector<uint8_t> mask(scan.points.size(), 0);
+    const double lo2 = config.min_range * config.min_range;
+    const double hi2 = config.max_range * config.max_range;
+    for (size_t i = 0; i < scan.points.size(); ++i) {
+      const ScanPoint& p = scan.points[i];
+      const double r2 = double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z;
+      mask[i] = r2 >= lo2 && r2 <= hi2;
+    }
+    return mask;
+  }
+
+  bool initialise(ScanResult& result) {
+    std::vector<ImuSample> window;
+    for (const ImuSample& s : imu) {
+      if (s.time - imu.front().time > config.init.window) break;
+      window.push_back(s);
+    }
+    const ImuInit init = initializeImu(window, config.init);
+    if (!init.ok) {
+      result.message = "IMU initialisation failed: " + init.message;
+      return false;
+    }
+    state = FilterState{};
+    state.time = result.time;  // still at the start: the pose holds for the first scan
+    state.rotation = init.world_R_body;
+    state.gyro_bias = init.gyro_bias;
+    state.gravity = Eigen::Vector3d(0, 0, -kStandardGravity * init.accel_scale);
+    state.cov = initialCovariance();
+    if (!init.stationary) {
+      state.cov.block<3, 3>(err::kGyroBias, err::kGyroBias) *= 1e4;  // bias unknown
+      state.cov.block<3, 3>(err::kVel, err::kVel) *= 1e4;            // moving at an unknown speed
+      result.message = "initialised while moving: " + init.message;
+    } else if (std::abs(init.accel_scale - 1.0) > 0.05) {
+      result.message = "IMU static magnitude is " + std::to_string(init.accel_scale) +
+                       " g: check the accelerometer unit and scale";
+    }
+    while (imu.size() > 1 && imu[1].time <= state.time) imu.pop_front();
+    initialised = true;
+    return true;
+  }
+
+  std::vector<MotionSegment> propagateTo(double t) {
+    std::vector<MotionSegment> segments;
+    while (imu.size() > 1 && imu[1].time <= state.time) imu.pop_front();
+    while (imu.size() > 1 && state.time < t) {
+      segments.push_back(propagate(state, imu[0], imu[1], noise, t));
+      if (imu[1].time <= t) imu.pop_front();
+    }
+    return segments;
+  }
+
+  std::vector<RegistrationPoint> registrationPoints(const Scan& scan,
+                                                    const std::vector<Eigen::Vector3d>& body,
+                                                    const std::vector<uint32_t>& kept) const {
+    const Eigen::Matrix3d R_bl = config.body_T_lidar.linear();
+    std::vector<RegistrationPoint> out(kept.size());
+    for (size_t k = 0; k < kept.size(); ++k) {
+      const ScanPoint& p = scan.points[kept[k]];
+      const Eigen::Matrix3d lidar_cov = rangeBearingCovariance(
+          Eigen::Vector3d(p.x, p.y, p.z), config.range_sigma, config.bearing_sigma);
+      out[k].body = body[kept[k]];
+      out[k].body_cov = R_bl * lidar_cov * R_bl.transpose();
+    }
+    return out;
+  }
+
+  // World points for the map, their covariance including the pose uncertainty.
+  std::vector<PointWithCov> worldPoints(const std::vector<RegistrationPoint>& pts) const {
+    const Eigen::Matrix3d& R = state.rotation;
+    const Eigen::Matrix3d rot_cov = state.cov.block<3, 3>(err::kRot, err::kRot);
+    const Eigen::Matrix3d pos_cov = state.cov.block<3, 3>(err::kPos, err::kPos);
+    std::vector<PointWithCov> out(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Eigen::Matrix3d J = -R * skew(pts[i].body);
+      out[i].point = R * pts[i].body + state.position;
+      out[i].cov = R * pts[i].body_cov * R.transpose() + J * rot_cov * J.transpose() + pos_cov;
+    }
+    return out;
+  }
+
+  ScanResult process(const Scan& scan) {
+    ScanResult result;
+    result.header_stamp_ns = scan.header_stamp_ns;
+    result.time = scan.end_time;
+    result.labels.assign(scan.input_point_count, kFiltered);
+    const bool first = !initialised;
+    if (first && !initialise(result)) return result;
+
+    auto t0 = Clock::now();
+    const std::vector<MotionSegment> segments =
+        first ? std::vector<MotionSegment>{} : propagateTo(scan.end_time);
+    result.times.propagate = msSince(t0);
+
+    t0 = Clock::now();
+    const std::vector<Eigen::Vector3d> body = undistortToEnd(
+        scan, segments, state.rotation, state.position, config.body_T_lidar);
+    result.times.undistort = msSince(t0);
+
+    t0 = Clock::now();
+    const std::vector<uint8_t> in_range = rangeMask(scan);
+    const Downsampled ds = voxelDownsample(body, config.downsample_voxel, &in_range);
+    const std::vector<RegistrationPoint> reg = registrationPoints(scan, body, ds.kept);
+    result.downsampled_points = static_cast<int>(reg.size());
+    result.times.downsample = msSince(t0);
+
+    t0 = Clock::now();
+    result.state = LioState::kTracking;
+    if (!first && map.voxelCount() > 0) {
+      IekfOptions options;
+      options.max_iterations = config.max_iterations;
+      options.convergence_rotation = config.convergence_rotation;
+      options.convergence_translation = config.convergence_translation;
+      options.min_matches = config.min_matches;
+      const IekfResult r = iekfUpdate(state, reg, map, options);
+      result.iterations = r.iterations;
+      result.matched_points = r.matched;
+      result.degeneracy_rotation = r.degeneracy_rotation;
+      result.degeneracy_position = r.degeneracy_position;
+      if (!r.updated) {
+        result.state = LioState::kDegraded;
+        result.message = "only " + std::to_string(r.matched) + " points matched the map (need " +
+                         std::to_string(config.min_matches) + "): IMU-only pose";
+      }
+    }
+    result.times.registration = msSince(t0);
+
+    t0 = Clock::now();
+    map.insert(worldPoints(reg));
+    result.times.map_update = msSince(t0);
+
+    for (size_t i = 0; i < scan.points.size(); ++i)
+      if (in_range[i]) result.labels[scan.points[i].index] = kStatic;
+    result.has_pose = true;
+    result.world_T_body.linear() = state.rotation;
+    result.world_T_body.translation() = state.position;
+    result.velocity = state.velocity;
+    if (!segments.empty()) result.angular_velocity = segments.back().angular_velocity;
+    result.pose_cov = state.cov.topLeftCorner<6, 6>();
+    return result;
+  }
+};
+
+Lio::Lio(const LioConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+Lio::~Lio() = default;
+
+void Lio::addImu(const ImuSample& sample) {
+  if (!impl_->imu.empty() && sample.time < impl_->imu.back().time) {
+    ++impl_->ignored_imu;
+    return;
+  }
+  impl_->imu.push_back(sample);
+}
+
+void Lio::addScan(Scan scan) { impl_->scans.push_back(std::move(scan)); }
+bool Lio::ready() const { return impl_->ready(); }
+size_t Lio::queuedScans() const { return impl_->scans.size(); }
+const VoxelMap& Lio::map() const { return impl_->map; }
+
+ScanResult Lio::processNext() {
+  Scan scan = std::move(impl_->scans.front());
+  impl_->scans.pop_front();
+  return impl_->process(scan);
+}
+
+std::vector<ScanResult> Lio::flush() {
+  std::vector<ScanResult> out;
+  while (ready()) out.push_back(processNext());
+  while (!impl_->scans.empty()) {
+    const Scan& scan = impl_->scans.front();
+    ScanResult r;
+    r.header_stamp_ns = scan.header_stamp_ns;
+    r.time = scan.end_time;
+    r.labels.assign(scan.input_point_count, kFiltered);
+    r.message = "no IMU data up to the scan's end: not processed";
+    out.push_back(std::move(r));
+    impl_->scans.pop_front();
+  }
+  return out;
+}
+
+}  // namespace stlio

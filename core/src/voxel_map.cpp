@@ -1,0 +1,169 @@
+// The long-term map's root voxels: a hash map from integer voxel index to an octree, the batch
+// insertion, and the recency order that bounds the map's size.
+#include "stlio/core/voxel_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "voxel_map_impl.hpp"
+
+namespace stlio {
+namespace {
+
+using voxel_map_detail::RootKey;
+using voxel_map_detail::TreeParams;
+using voxel_map_detail::VoxelTree;
+
+TreeParams treeParams(const VoxelMapConfig& c) {
+  if (!(c.voxel_size > 0) || !std::isfinite(c.voxel_size)) {
+    throw std::invalid_argument("VoxelMap: voxel_size must be positive, got " +
+                                std::to_string(c.voxel_size));
+  }
+  // Deeper than 20 layers the cells are below a micrometre per metre of voxel: a typo.
+  if (c.max_layer < 0 || c.max_layer > 20) {
+    throw std::invalid_argument("VoxelMap: max_layer must be in [0, 20], got " +
+                                std::to_string(c.max_layer));
+  }
+  TreeParams p;
+  p.voxel_size = c.voxel_size;
+  p.max_layer = c.max_layer;
+  p.min_points = std::max(c.min_points_to_fit, 3);
+  p.planarity_threshold = c.planarity_threshold;
+  p.max_points = std::max(c.max_points_per_plane, 1);
+  return p;
+}
+
+}  // namespace
+
+VoxelMap::Impl::Impl(const VoxelMapConfig& c)
+    : config(c), params(treeParams(c)), inverse_size(1 / c.voxel_size) {}
+
+int32_t VoxelMap::Impl::findOrCreate(const RootKey& key) {
+  const auto [it, inserted] = index.try_emplace(key, -1);
+  if (!inserted) return it->second;
+  int32_t slot;
+  if (!free_slots.empty()) {
+    slot = free_slots.back();
+    free_slots.pop_back();
+  } else {
+    slot = static_cast<int32_t>(trees.size());
+    trees.emplace_back();
+    keys.emplace_back();
+    links.emplace_back();
+  }
+  it.value() = slot;
+  keys[slot] = key;
+  const Eigen::Vector3d corner(key.x, key.y, key.z);
+  trees[slot] = VoxelTree(corner * config.voxel_size, config.voxel_size);
+  return slot;
+}
+
+void VoxelMap::Impl::unlink(int32_t slot) {
+  SlotLinks& l = links[slot];
+  (l.newer >= 0 ? links[l.newer].older : newest) = l.older;
+  (l.older >= 0 ? links[l.older].newer : oldest) = l.newer;
+  l.newer = l.older = -1;
+}
+
+// Moves a root to the newest end. The list order is the order of last updates, a function of the
+// input sequence only, so evictions are deterministic.
+void VoxelMap::Impl::touch(int32_t slot) {
+  if (slot == newest) return;
+  // A listed root other than the newest has a newer neighbour; a new root is not listed yet.
+  if (links[slot].newer >= 0) unlink(slot);
+  links[slot].older = newest;
+  if (newest >= 0) links[newest].newer = slot;
+  newest = slot;
+  if (oldest < 0) oldest = slot;
+}
+
+void VoxelMap::Impl::evictOldest() {
+  const int32_t slot = oldest;
+  unlink(slot);
+  index.erase(keys[slot]);
+  planes -= trees[slot].planes().size();
+  trees[slot] = VoxelTree();  // frees the octree
+  free_slots.push_back(slot);
+}
+
+VoxelMap::VoxelMap(const VoxelMapConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+VoxelMap::~VoxelMap() = default;
+VoxelMap::VoxelMap(VoxelMap&&) noexcept = default;
+VoxelMap& VoxelMap::operator=(VoxelMap&&) noexcept = default;
+
+void VoxelMap::insert(const std::vector<PointWithCov>& points) {
+  Impl& m = *impl_;
+  // 1. Each point's root, created if new. Consecutive points often share a voxel: the hash
+  //    lookup is skipped then.
+  m.point_batch.assign(points.size(), -1);
+  RootKey last_key;
+  int32_t last_batch = -1;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].cov.allFinite()) continue;
+    const std::optional<RootKey> key = voxel_map_detail::rootKeyOf(points[i].point, m.inverse_size);
+    if (!key) continue;  // non-finite or absurdly far
+    if (last_batch < 0 || !(*key == last_key)) {
+      const int32_t slot = m.findOrCreate(*key);
+      if (m.links[slot].batch < 0) {
+        m.links[slot].batch = static_cast<int32_t>(m.batch.size());
+        m.batch.push_back(slot);
+      }
+      last_key = *key;
+      last_batch = m.links[slot].batch;
+    }
+    m.point_batch[i] = last_batch;
+  }
+
+  // 2. The points grouped by root, each group in input order (a stable counting sort): a root's
+  //    octree stays in cache while its points go in, and every node still sees its points in
+  //    input order, so the result is that of inserting them one by one.
+  const size_t roots = m.batch.size();
+  m.offsets.assign(roots + 1, 0);
+  for (const int32_t b : m.point_batch) {
+    if (b >= 0) ++m.offsets[b + 1];
+  }
+  for (size_t b = 0; b < roots; ++b) m.offsets[b + 1] += m.offsets[b];
+  m.order.resize(m.offsets[roots]);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int32_t b = m.point_batch[i];
+    if (b >= 0) m.order[m.offsets[b]++] = static_cast<int32_t>(i);
+  }
+  // offsets[b] now ends group b; group b starts where group b - 1 ends.
+  for (size_t b = 0; b < roots; ++b) {
+    const int32_t slot = m.batch[b];
+    VoxelTree& tree = m.trees[slot];
+    for (int32_t k = b == 0 ? 0 : m.offsets[b - 1]; k < m.offsets[b]; ++k) {
+      const PointWithCov& p = points[m.order[k]];
+      tree.add(p.point, p.cov, m.params);
+    }
+    m.planes -= tree.planes().size();
+    tree.finishBatch(m.params);
+    m.planes += tree.planes().size();
+    m.links[slot].batch = -1;
+  }
+
+  // 3. Recency: every point counts as an update of its root, even one a frozen node ignores (a
+  //    well-observed area around the sensor must not be the first to be forgotten). Touching the
+  //    roots in the order of their last point gives the order per-point touches would.
+  m.seen.assign(roots, 0);
+  m.order.clear();  // reused: batch indices by last point, latest first
+  for (size_t i = points.size(); i-- > 0;) {
+    const int32_t b = m.point_batch[i];
+    if (b >= 0 && !m.seen[b]) {
+      m.seen[b] = 1;
+      m.order.push_back(b);
+    }
+  }
+  for (size_t k = m.order.size(); k-- > 0;) m.touch(m.batch[m.order[k]]);
+  m.batch.clear();
+
+  while (m.index.size() > m.config.max_voxels) m.evictOldest();
+}
+
+size_t VoxelMap::voxelCount() const { return impl_->index.size(); }
+size_t VoxelMap::planeCount() const { return impl_->planes; }
+const VoxelMapConfig& VoxelMap::config() const { return impl_->config; }
+
+}  // namespace stlio

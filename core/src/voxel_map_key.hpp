@@ -1,0 +1,46 @@
+#pragma once
+// Integer index of a root voxel of the long-term map and its hash.
+//
+// Kept apart from the downsampler's voxel_key.hpp on purpose: tsl::robin_map sizes its table in
+// powers of two and uses the low bits of the hash, so the hash has to mix all input bits into
+// them; the XOR of prime products is weak there for neighbouring cells.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+namespace stlio::voxel_map_detail {
+
+struct RootKey {
+  int32_t x = 0, y = 0, z = 0;
+  bool operator==(const RootKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+struct RootKeyHash {
+  size_t operator()(const RootKey& k) const noexcept {
+    // splitmix64's finaliser over the packed coordinates: every input bit reaches the low bits.
+    const auto mix = [](uint64_t h) {
+      h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
+      return h ^ (h >> 31);
+    };
+    const uint64_t xy = (uint64_t{static_cast<uint32_t>(k.x)} << 32) | static_cast<uint32_t>(k.y);
+    return static_cast<size_t>(mix(xy ^ mix(static_cast<uint32_t>(k.z) + 0x9e3779b97f4a7c15ULL)));
+  }
+};
+
+// The root voxel holding p: floor(p / voxel_size). std::nullopt for non-finite points and for
+// coordinates beyond +-2^30 voxels, where the conversion to int32_t would be undefined.
+inline std::optional<RootKey> rootKeyOf(const Eigen::Vector3d& p, double inverse_size) {
+  constexpr double kLimit = 1073741824.0;  // 2^30
+  int32_t index[3];
+  for (int a = 0; a < 3; ++a) {
+    const double s = std::floor(p(a) * inverse_size);
+    if (!(std::abs(s) < kLimit)) return std::nullopt;  // also NaN
+    index[a] = static_cast<int32_t>(s);
+  }
+  return RootKey{index[0], index[1], index[2]};
+}
+
+}  // namespace stlio::voxel_map_detail

@@ -1,0 +1,132 @@
+#include "voxel_map_tree.hpp"
+
+#include <cmath>
+#include <optional>
+#include <utility>
+
+namespace stlio::voxel_map_detail {
+namespace {
+
+// Frees a node's points, capacity included: they were only kept for a split that can no longer
+// happen, and they dominate the map's memory.
+void releasePoints(Node& node) { std::vector<StoredPoint>().swap(node.points); }
+
+}  // namespace
+
+VoxelTree::VoxelTree(const Eigen::Vector3d& origin, double voxel_size)
+    : origin_(origin), voxel_size_(voxel_size) {
+  nodes_.emplace_back();
+  nodes_[0].center = Eigen::Vector3d::Constant(voxel_size / 2);
+}
+
+void VoxelTree::add(const Eigen::Vector3d& point, const Eigen::Matrix3d& cov,
+                    const TreeParams& params) {
+  StoredPoint stored;
+  stored.local = (point - origin_).cast<float>();
+  stored.cov = packSymmetric(cov).cast<float>();
+  addToNode(0, stored, params);
+}
+
+void VoxelTree::addToNode(int32_t index, const StoredPoint& point, const TreeParams& params) {
+  while (nodes_[index].state == NodeState::kSplit) index = childFor(index, point.local);
+  Node& node = nodes_[index];
+  if (node.frozen) return;
+  node.moments.add(point.local.cast<double>(), point.cov.cast<double>());
+  if (node.state == NodeState::kAccumulating) {
+    node.points.push_back(point);
+    if (node.moments.count() >= params.min_points) classify(index, params);
+    return;
+  }
+  // A plane above max_layer keeps its points: a later refit may find it no longer planar (a
+  // second surface entered the voxel), and then they must be pushed down to the children.
+  if (node.state == NodeState::kPlane && node.layer < params.max_layer) {
+    node.points.push_back(point);
+  }
+  if (node.moments.count() >= params.max_points) {
+    classify(index, params);  // the final fit; may still split
+    Node& leaf = nodes_[index];
+    if (leaf.state != NodeState::kSplit) {
+      leaf.frozen = true;
+      releasePoints(leaf);
+    }
+    return;
+  }
+  if (!node.refit_pending) {
+    node.refit_pending = true;
+    pending_.push_back(index);
+  }
+}
+
+int32_t VoxelTree::childFor(int32_t index, const Eigen::Vector3f& local) {
+  const Node& parent = nodes_[index];
+  int octant = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (static_cast<double>(local(a)) >= parent.center(a)) octant |= 1 << a;
+  }
+  if (parent.children[octant] >= 0) return parent.children[octant];
+
+  // A child's centre is a quarter of its parent's edge away from the parent's centre.
+  const double offset = std::ldexp(voxel_size_, -(parent.layer + 2));
+  Node child;
+  child.layer = parent.layer + 1;
+  for (int a = 0; a < 3; ++a) {
+    child.center(a) = parent.center(a) + ((octant >> a) & 1 ? offset : -offset);
+  }
+  const auto child_index = static_cast<int32_t>(nodes_.size());
+  nodes_[index].children[octant] = child_index;
+  nodes_.push_back(std::move(child));  // invalidates `parent`
+  return child_index;
+}
+
+void VoxelTree::classify(int32_t index, const TreeParams& params) {
+  Node& node = nodes_[index];
+  node.refit_pending = false;
+  std::optional<Plane> fit = node.moments.fit(params.planarity_threshold);
+  if (fit) {
+    node.state = NodeState::kPlane;
+    node.plane = *fit;
+    node.plane.center += origin_;
+    if (node.layer >= params.max_layer) releasePoints(node);
+    return;
+  }
+  if (node.layer < params.max_layer) {
+    split(index, params);
+    return;
+  }
+  node.state = NodeState::kNonPlanar;
+  releasePoints(node);
+}
+
+void VoxelTree::split(int32_t index, const TreeParams& params) {
+  std::vector<StoredPoint> points;
+  points.swap(nodes_[index].points);
+  nodes_[index].state = NodeState::kSplit;
+  nodes_[index].moments = PlaneMoments();
+  // In arrival order, so each child sees its points in the order it would have seen them.
+  for (const StoredPoint& p : points) addToNode(index, p, params);
+}
+
+void VoxelTree::finishBatch(const TreeParams& params) {
+  // By index: a refit that splits a node pushes its points down and may queue new children.
+  for (size_t i = 0; i < pending_.size(); ++i) {
+    const int32_t index = pending_[i];
+    if (nodes_[index].refit_pending) classify(index, params);
+  }
+  pending_.clear();
+  planes_.clear();
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].state != NodeState::kPlane) continue;
+    const Plane& plane = nodes_[i].plane;
+    MatchPlane m;
+    m.center = plane.center;
+    m.normal = plane.normal;
+    m.normal_cov = packSymmetric(plane.cov.topLeftCorner<3, 3>());
+    m.cross = plane.cov.topRightCorner<3, 3>() * plane.normal;
+    m.center_var = plane.normal.dot(plane.cov.bottomRightCorner<3, 3>() * plane.normal);
+    m.radius2 = plane.radius * plane.radius;
+    m.node = static_cast<int32_t>(i);
+    planes_.push_back(m);
+  }
+}
+
+}  // namespace stlio::voxel_map_detail

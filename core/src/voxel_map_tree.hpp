@@ -1,0 +1,94 @@
+#pragma once
+// The octree of one root voxel: nodes collect points until they can be fitted, become planes,
+// split into octants when not planar, and freeze once a leaf holds max_points_per_plane points.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "stlio/core/voxel_map.hpp"
+#include "voxel_map_moments.hpp"
+
+namespace stlio::voxel_map_detail {
+
+struct TreeParams {
+  double voxel_size = 1;
+  int max_layer = 0;
+  int min_points = 3;  // at least 3: fewer cannot define a plane
+  double planarity_threshold = 0;
+  int max_points = 1;
+};
+
+// A point as a node keeps it for a later split: relative to the root voxel's corner, in float
+// (36 bytes instead of 96; well below a micrometre inside a voxel of a few metres). Every node
+// accumulates its moments from this rounded copy, so a node's fit is the same whether its points
+// arrived directly or were pushed down from a parent that split.
+struct StoredPoint {
+  Eigen::Vector3f local;
+  Eigen::Matrix<float, 6, 1> cov;  // packed upper triangle
+};
+
+enum class NodeState : uint8_t {
+  kAccumulating,  // fewer than min_points: not fitted yet
+  kPlane,         // fitted and planar
+  kNonPlanar,     // fitted, not planar, at max_layer (cannot split)
+  kSplit,         // not planar: its points live in its children
+};
+
+struct Node {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // of the node's cube, relative to the root
+  int layer = 0;
+  NodeState state = NodeState::kAccumulating;
+  bool frozen = false;         // a leaf that reached max_points: ignores further points
+  bool refit_pending = false;  // queued for the refit at the end of the insert batch
+  std::array<int32_t, 8> children{-1, -1, -1, -1, -1, -1, -1, -1};  // -1: octant not created
+  PlaneMoments moments;
+  std::vector<StoredPoint> points;  // kept only while the node may still have to split
+  Plane plane;                      // when state == kPlane; centre in world coordinates
+};
+
+// What match() reads of a plane leaf, contiguous per root voxel: the residual variance
+// J C J^T with J = [(p - c)^T, -n^T] expands to
+//   (p - c)^T C_nn (p - c) - 2 (p - c) . (C_nc n) + n^T C_cc n,
+// so these few numbers replace the 6x6 covariance in the hot loop.
+struct MatchPlane {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // world
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Vector6d normal_cov = Vector6d::Zero();          // C_nn, packed
+  Eigen::Vector3d cross = Eigen::Vector3d::Zero();  // C_nc n
+  double center_var = 0;                            // n^T C_cc n
+  double radius2 = 0;                               // Plane::radius^2
+  int32_t node = -1;
+};
+
+class VoxelTree {
+ public:
+  VoxelTree() = default;
+  VoxelTree(const Eigen::Vector3d& origin, double voxel_size);
+
+  // Routes one world point to its leaf. A node reaching min_points is fitted at once (the outcome
+  // decides where the next points go); refits of planes and non-planar leaves wait for
+  // finishBatch, so a node is refitted once per batch however many points it received.
+  void add(const Eigen::Vector3d& point, const Eigen::Matrix3d& cov, const TreeParams& params);
+  // Runs the queued refits and refreshes the list of plane leaves.
+  void finishBatch(const TreeParams& params);
+
+  // Plane leaves in node order (deterministic), valid until the next add().
+  const std::vector<MatchPlane>& planes() const { return planes_; }
+  const Plane& plane(int32_t node) const { return nodes_[node].plane; }
+  size_t nodeCount() const { return nodes_.size(); }
+
+ private:
+  void addToNode(int32_t index, const StoredPoint& point, const TreeParams& params);
+  int32_t childFor(int32_t index, const Eigen::Vector3f& local);
+  void classify(int32_t index, const TreeParams& params);
+  void split(int32_t index, const TreeParams& params);
+
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // world position of the voxel's min corner
+  double voxel_size_ = 1;
+  std::vector<Node> nodes_;  // nodes_[0] is the root voxel itself; children are appended
+  std::vector<int32_t> pending_;
+  std::vector<MatchPlane> planes_;
+};
+
+}  // namespace stlio::voxel_map_detail

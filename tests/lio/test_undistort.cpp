@@ -1,0 +1,86 @@
+#include <catch2/catch.hpp>
+
+#include "stlio/core/imu_propagation.hpp"
+#include "stlio/core/undistort.hpp"
+#include "stlio/sim/imu_model.hpp"
+#include "stlio/sim/scenario.hpp"
+#include "stlio/sim/sweep.hpp"
+
+using namespace stlio;
+
+namespace {
+const char* kScene = R"(
+name: undistort
+duration: 4
+sensor: {model: vlp16, range_noise: 0, dropout: 0}
+trajectory:
+  motion: vehicle
+  speed: 12
+  acceleration: 6
+  stationary_start: 0
+  waypoints: [[0, 0], [60, 0], [60, 60]]
+  loop: false
+world:
+  boxes:
+    - {center: [20, 9, 3], size: [40, 2, 6]}
+    - {center: [20, -9, 3], size: [40, 2, 6], yaw_deg: 3}
+    - {center: [70, 30, 3], size: [2, 60, 6]}
+  cylinders:
+    - {center: [30, 5], radius: 0.4, height: 4}
+)";
+}  // namespace
+
+TEST_CASE("undistortion of a simulated sweep recovers the static geometry") {
+  const sim::Scenario sc = sim::parseScenario(kScene, "test");
+  const sim::Trajectory traj(sc.trajectory, sc.duration);
+  const sim::World world(sc.ground, sc.statics, sc.objects);
+  sim::ImuSpec imu_spec;
+  imu_spec.gyro_noise_density = imu_spec.accel_noise_density = 0;
+  imu_spec.gyro_bias_walk = imu_spec.accel_bias_walk = 0;
+  imu_spec.gyro_bias_initial = imu_spec.accel_bias_initial = 0;
+  const auto imu = sim::simulateImu(traj, imu_spec, 1);
+
+  const uint64_t sweep_index = 25;  // 2.5 s in: ~12 m/s
+  const sim::SimulatedSweep sweep = sim::simulateSweep(world, traj, sc.sensor, 1, sweep_index);
+  Scan scan;
+  scan.start_time = sweep.start_time;
+  for (const sim::RayReturn& r : sweep.rays) {
+    if (!r.returned) continue;
+    ScanPoint p;
+    p.x = r.point.x();
+    p.y = r.point.y();
+    p.z = r.point.z();
+    p.time = r.firing.time;
+    p.index = static_cast<uint32_t>(scan.points.size());
+    scan.points.push_back(p);
+  }
+  scan.end_time = sweep.end_time;
+  REQUIRE(scan.points.size() > 10000);
+
+  // Propagate from the true state at sweep start through the (noise-free) IMU.
+  const sim::KinematicState k0 = traj.state(scan.start_time);
+  FilterState s;
+  s.time = scan.start_time;
+  s.rotation = k0.pose.linear();
+  s.position = k0.pose.translation();
+  s.velocity = k0.velocity;
+  s.gravity = sim::worldGravity();
+  std::vector<MotionSegment> segments;
+  for (size_t k = 0; k + 1 < imu.size() && imu[k].time < scan.end_time; ++k)
+    if (imu[k + 1].time > s.time) segments.push_back(propagate(s, imu[k], imu[k + 1], {}, scan.end_time));
+  REQUIRE(s.time == Approx(scan.end_time));
+
+  const auto body = undistortToEnd(scan, segments, s.rotation, s.position, sc.sensor.body_T_lidar);
+  const Eigen::Isometry3d end_pose = traj.pose(scan.end_time);
+  double worst = 0, worst_raw = 0;
+  for (size_t i = 0; i < body.size(); ++i) {
+    worst = std::max(worst, world.staticDistance(end_pose * body[i]));
+    // Without undistortion every point would be taken at the end pose.
+    const Eigen::Vector3d raw = sc.sensor.body_T_lidar *
+                                Eigen::Vector3d(scan.points[i].x, scan.points[i].y, scan.points[i].z);
+    worst_raw = std::max(worst_raw, world.staticDistance(end_pose * raw));
+  }
+  INFO("worst distance to the scene: undistorted " << worst << " m, raw " << worst_raw << " m");
+  CHECK(worst < 0.02);
+  CHECK(worst_raw > 0.5);  // 12 m/s over a 0.1 s sweep: the correction matters
+}
