@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <limits>
 
 namespace stlio {
 namespace {
@@ -42,8 +43,12 @@ NormalEquations linearise(const FilterState& x, const std::vector<RegistrationPo
   return ne;
 }
 
-double smallestEigenvalue(const Eigen::Matrix3d& m) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m, Eigen::EigenvaluesOnly).eigenvalues()(0);
+// Smallest eigenvalue and condition number (largest / smallest) of an information block.
+void conditioning(const Eigen::Matrix3d& m, double* smallest, double* condition) {
+  const Eigen::Vector3d ev =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m, Eigen::EigenvaluesOnly).eigenvalues();
+  *smallest = ev(0);
+  *condition = ev(0) > 0 ? ev(2) / ev(0) : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -80,8 +85,10 @@ IekfResult iekfUpdate(FilterState& state, const std::vector<RegistrationPoint>& 
     b.head<6>() -= ne.HtWr;
     const Vector18d delta = A.ldlt().solve(b);
     x = x.plus(delta);
-    result.degeneracy_rotation = smallestEigenvalue(ne.HtWH.topLeftCorner<3, 3>());
-    result.degeneracy_position = smallestEigenvalue(ne.HtWH.bottomRightCorner<3, 3>());
+    conditioning(ne.HtWH.topLeftCorner<3, 3>(), &result.degeneracy_rotation,
+                 &result.condition_rotation);
+    conditioning(ne.HtWH.bottomRightCorner<3, 3>(), &result.degeneracy_position,
+                 &result.condition_position);
     if (delta.segment<3>(err::kRot).norm() < options.convergence_rotation &&
         delta.segment<3>(err::kPos).norm() < options.convergence_translation)
       break;

@@ -183,6 +183,8 @@ struct Lio::Impl {
       result.matched_points = r.matched;
       result.degeneracy_rotation = r.degeneracy_rotation;
       result.degeneracy_position = r.degeneracy_position;
+      result.condition_rotation = r.condition_rotation;
+      result.condition_position = r.condition_position;
       if (!r.updated) {
         result.state = LioState::kDegraded;
         result.message = "only " + std::to_string(r.matched) + " points matched the map (need " +
@@ -202,7 +204,10 @@ struct Lio::Impl {
     result.world_T_body.translation() = state.position;
     result.velocity = state.velocity;
     if (!segments.empty()) result.angular_velocity = segments.back().angular_velocity;
-    result.pose_cov = state.cov.topLeftCorner<6, 6>();
+    // The filter's rotation error is about body axes; consumers (ROS) expect world axes.
+    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+    J.topLeftCorner<3, 3>() = state.rotation;
+    result.pose_cov = J * state.cov.topLeftCorner<6, 6>() * J.transpose();
     return result;
   }
 };

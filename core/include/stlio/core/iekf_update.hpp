@@ -36,6 +36,8 @@ struct IekfResult {
   int matched = 0;       // residuals in the last iteration
   double degeneracy_rotation = 0;  // smallest eigenvalue of the information blocks
   double degeneracy_position = 0;
+  double condition_rotation = 0;   // largest / smallest eigenvalue: rises when degenerate
+  double condition_position = 0;
   std::vector<uint8_t> matched_mask;  // per point, matched in the last iteration
 };
 

@@ -59,11 +59,16 @@ struct ScanResult {
   Eigen::Isometry3d world_T_body = Eigen::Isometry3d::Identity();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // world frame
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // body frame, bias-corrected
-  Eigen::Matrix<double, 6, 6> pose_cov = Eigen::Matrix<double, 6, 6>::Identity();  // rot, pos
+  // Covariance of (rotation, position), both about the world axes: the rotation error is
+  // R_true = Exp(d) R, as nav_msgs/Odometry expects (in its own x y z rx ry rz order).
+  Eigen::Matrix<double, 6, 6> pose_cov = Eigen::Matrix<double, 6, 6>::Identity();
   std::vector<uint8_t> labels;  // one per input point (Scan::input_point_count), input order
   // Degeneracy: smallest eigenvalue of the rotation / position blocks of the update's
   // information matrix (H^T R^-1 H); small = weakly constrained directions.
   double degeneracy_rotation = 0, degeneracy_position = 0;
+  // Condition numbers (largest / smallest eigenvalue) of the same blocks: scale-free, they rise
+  // in featureless stretches (a tunnel: one direction unconstrained).
+  double condition_rotation = 0, condition_position = 0;
   int iterations = 0;
   int downsampled_points = 0;
   int matched_points = 0;

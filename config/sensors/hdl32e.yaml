@@ -1,0 +1,49 @@
+# Velodyne HDL-32E: 32 beams -30.67..10.67 deg, 10 Hz, per-point `time` (float32 s from
+# sweep start); velodyne_pointcloud publishes /velodyne_points.
+# Values match stlio-sim's `hdl32e` model, so simulated recordings run as they are. Every key is
+# documented in config/sensors/README.md; keys left out take the defaults listed there.
+name: hdl32e
+description: Velodyne HDL-32E, 32 beams, vehicle
+input:
+  imu_topic: ""       # empty: the bag's only sensor_msgs/Imu topic (driver default: /imu/data)
+  points_topic: ""    # empty: the bag's only point-cloud topic (driver default: /velodyne_points)
+  time_convention: time
+  stamp_position: start
+  imu_accel_unit: m/s^2
+  sweep_period: 0.1   # s; used by time_convention azimuth only
+  rotation: clockwise # used by time_convention azimuth only
+output:
+  odom_frame: odom
+  child_frame: base_link
+extrinsic:            # LiDAR pose in the IMU (body) frame
+  translation: [0.05, 0.0, 0.12]
+  rpy_deg: [0.0, 0.0, 0.0]
+preprocess:
+  min_range: 1.0
+  max_range: 100.0
+  downsample_voxel: 0.5
+lidar_noise:
+  range_sigma: 0.02
+  bearing_sigma_deg: 0.1
+imu_noise:
+  gyro_noise: 1.0e-3
+  accel_noise: 1.0e-2
+  gyro_bias_walk: 1.0e-4
+  accel_bias_walk: 1.0e-3
+imu_init:
+  window: 1.0
+  max_gyro_std: 0.02
+  max_accel_std: 0.15
+registration:
+  max_iterations: 5
+  convergence_rotation: 1.0e-4
+  convergence_translation: 1.0e-3
+  min_matches: 20
+map:
+  voxel_size: 1.0
+  max_layer: 3
+  min_points_to_fit: 5
+  planarity_threshold: 0.01
+  max_points_per_plane: 1000
+  max_voxels: 200000
+  sigma_gate: 3.0

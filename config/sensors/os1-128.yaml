@@ -1,0 +1,50 @@
+# Ouster OS1-128: 128 beams over 45 deg, 10 Hz, organised 128 x 512/1024/2048, per-point `t`
+# (uint32 ns from sweep start), non-returns as NaN or zeros; ouster-ros publishes /ouster/points
+# and its built-in IMU on /ouster/imu.
+# Values match stlio-sim's `os1-128` model, so simulated recordings run as they are. Every key is
+# documented in config/sensors/README.md; keys left out take the defaults listed there.
+name: os1-128
+description: Ouster OS1-128, 128 beams, vehicle
+input:
+  imu_topic: ""       # empty: the bag's only sensor_msgs/Imu topic (driver default: /ouster/imu)
+  points_topic: ""    # empty: the bag's only point-cloud topic (driver default: /ouster/points)
+  time_convention: t
+  stamp_position: start
+  imu_accel_unit: m/s^2
+  sweep_period: 0.1   # s; used by time_convention azimuth only
+  rotation: clockwise # used by time_convention azimuth only
+output:
+  odom_frame: odom
+  child_frame: base_link
+extrinsic:            # LiDAR pose in the IMU (body) frame
+  translation: [0.05, 0.0, 0.12]
+  rpy_deg: [0.0, 0.0, 0.0]
+preprocess:
+  min_range: 0.5
+  max_range: 120.0
+  downsample_voxel: 0.5
+lidar_noise:
+  range_sigma: 0.02
+  bearing_sigma_deg: 0.05
+imu_noise:
+  gyro_noise: 1.0e-3
+  accel_noise: 1.0e-2
+  gyro_bias_walk: 1.0e-4
+  accel_bias_walk: 1.0e-3
+imu_init:
+  window: 1.0
+  max_gyro_std: 0.02
+  max_accel_std: 0.15
+registration:
+  max_iterations: 5
+  convergence_rotation: 1.0e-4
+  convergence_translation: 1.0e-3
+  min_matches: 20
+map:
+  voxel_size: 1.0
+  max_layer: 3
+  min_points_to_fit: 5
+  planarity_threshold: 0.01
+  max_points_per_plane: 1000
+  max_voxels: 200000
+  sigma_gate: 3.0

@@ -1,0 +1,114 @@
+// A cloud that cannot be decoded is reported with its stamp, counted, and still appears in
+// outputs.bag with all its points FILTERED; a bag without one decodable cloud fails the run but
+// still writes the folder with the reason in summary.json.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "run_test_data.hpp"
+#include "stlio/core/lio.hpp"
+#include "stlio/io/bag.hpp"
+#include "stlio/io/cloud_layout.hpp"
+#include "stlio/run/runner.hpp"
+#include "stlio/run/timing_csv.hpp"
+
+namespace fs = std::filesystem;
+using namespace stlio;
+using namespace stlio::run::test;
+
+namespace {
+
+// Copies `in` to `out`, renaming the `time` field of the clouds whose index `breaks` selects, so
+// that the configured `time` convention cannot decode them.
+void writeBroken(const std::string& in, const std::string& out,
+                 const std::function<bool(size_t)>& breaks) {
+  io::BagWriter writer(out);
+  size_t index = 0;
+  io::BagHandlers h;
+  h.imu = [&](const std::string& t, int64_t ns, const io::ImuMessage& m) {
+    writer.write(t, ns, m);
+  };
+  h.cloud = [&](const std::string& t, int64_t ns, const io::PointCloud2Message& m) {
+    io::PointCloud2Message copy = m;
+    if (breaks(index++)) {
+      for (io::PointField& f : copy.fields) {
+        if (f.name == "time") f.name = "tiem";
+      }
+    }
+    writer.write(t, ns, copy);
+  };
+  io::BagReader(in).read({}, h);
+  writer.close();
+}
+
+run::RunSummary runInto(const std::string& bag, const fs::path& out, std::ostream* log) {
+  run::RunOptions o;
+  o.bag = bag;
+  o.config_path = sensorConfig("vlp16");  // time_convention: time
+  o.out_dir = out.string();
+  o.log = log;
+  return run::runBag(o);
+}
+
+}  // namespace
+
+TEST_CASE("an undecodable cloud is reported, counted and written all FILTERED") {
+  const fs::path dir = fs::path(STLIO_TEST_DATA_DIR) / "run_decode_error";
+  const std::string good = simulate(dir.string(), "vlp16", 3.0);
+  const std::string bad = (dir / "broken.bag").string();
+  writeBroken(good, bad, [](size_t i) { return i == 25; });
+
+  std::ostringstream log;
+  const run::RunSummary s = runInto(bad, dir / "out", &log);
+  CHECK(s.error.empty());
+  CHECK(s.decode_errors == 1);
+  CHECK(s.scans_in == 30);
+  CHECK(s.scans_processed == 29);
+  const auto inputs = readInputClouds(good);
+  const auto labels = readLabelClouds((dir / "out" / "outputs.bag").string());
+  REQUIRE(labels.size() == 30);
+  const int64_t stamp = inputs[25].stamp_ns;
+  CHECK_THAT(log.str(), Catch::Contains("cannot decode") &&
+                            Catch::Contains(run::formatStamp(stamp)) && Catch::Contains("time"));
+  CHECK(labels[25].header.stamp_ns == stamp);
+  const io::CloudLayout layout(labels[25]);
+  REQUIRE(layout.pointCount() * 3 == inputs[25].xyz.size());
+  const io::FieldAccess label = *layout.field("label");
+  const io::FieldAccess x = *layout.field("x");
+  size_t not_filtered = 0, bad_x = 0;
+  for (size_t i = 0; i < layout.pointCount(); ++i) {
+    not_filtered += label.asInt64(layout.point(i)) != kFiltered;
+    bad_x += x.asFloat(layout.point(i)) != inputs[25].xyz[3 * i];
+  }
+  CHECK(not_filtered == 0);
+  CHECK(bad_x == 0);
+  const auto timing = lines((dir / "out" / "timing.csv").string());
+  REQUIRE(timing.size() == 31);
+  CHECK_THAT(timing[26],
+             Catch::StartsWith(run::formatStamp(stamp)) && Catch::EndsWith("decode_error"));
+  const auto json = nlohmann::json::parse(slurp((dir / "out" / "summary.json").string()));
+  CHECK(json["scans"]["decode_errors"] == 1);
+}
+
+TEST_CASE("no decodable cloud: the run fails with the reason, the folder is still written") {
+  const fs::path dir = fs::path(STLIO_TEST_DATA_DIR) / "run_all_broken";
+  const std::string good = simulate(dir.string(), "vlp16", 1.5);
+  const std::string bad = (dir / "broken.bag").string();
+  writeBroken(good, bad, [](size_t) { return true; });
+
+  std::ostringstream log;
+  const run::RunSummary s = runInto(bad, dir / "out", &log);
+  CHECK_THAT(s.error, Catch::Contains("none of the 15 point clouds could be decoded"));
+  // Rate limited: 5 reports in full, the rest held back (recording time < 10 s).
+  size_t reports = 0;
+  for (size_t at = 0; (at = log.str().find("cannot decode", at)) != std::string::npos; ++at)
+    ++reports;
+  CHECK(reports == 5);
+  CHECK_THAT(log.str(), Catch::Contains("10 more held back"));
+  const auto json = nlohmann::json::parse(slurp((dir / "out" / "summary.json").string()));
+  CHECK(json["status"] == "error");
+  CHECK(json["labels"]["FILTERED"] > 0);
+  CHECK(readLabelClouds((dir / "out" / "outputs.bag").string()).size() == 15);
+}

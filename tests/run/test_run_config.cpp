@@ -1,0 +1,210 @@
+// Sensor configs: every shipped file loads, is complete and matches the simulator's sensor
+// models; unknown keys and bad values are errors that name the key path.
+#include <catch2/catch.hpp>
+
+#include <yaml-cpp/yaml.h>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include "stlio/run/run_config.hpp"
+#include "stlio/sim/sensor_model.hpp"
+
+namespace fs = std::filesystem;
+using namespace stlio;
+using run::ConfigError;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+fs::path sensorDir() { return fs::path(STLIO_SOURCE_DIR) / "config" / "sensors"; }
+const char* const kSensors[] = {"vlp16", "hdl32e", "os1-64", "os1-128", "mid360", "avia"};
+
+// Every key a complete sensor file carries (the extrinsic's rotation as rpy_deg).
+std::set<std::string> allKeys() {
+  return {"name",
+          "description",
+          "input.imu_topic",
+          "input.points_topic",
+          "input.time_convention",
+          "input.stamp_position",
+          "input.imu_accel_unit",
+          "input.sweep_period",
+          "input.rotation",
+          "output.odom_frame",
+          "output.child_frame",
+          "extrinsic.translation",
+          "extrinsic.rpy_deg",
+          "preprocess.min_range",
+          "preprocess.max_range",
+          "preprocess.downsample_voxel",
+          "lidar_noise.range_sigma",
+          "lidar_noise.bearing_sigma_deg",
+          "imu_noise.gyro_noise",
+          "imu_noise.accel_noise",
+          "imu_noise.gyro_bias_walk",
+          "imu_noise.accel_bias_walk",
+          "imu_init.window",
+          "imu_init.max_gyro_std",
+          "imu_init.max_accel_std",
+          "registration.max_iterations",
+          "registration.convergence_rotation",
+          "registration.convergence_translation",
+          "registration.min_matches",
+          "map.voxel_size",
+          "map.max_layer",
+          "map.min_points_to_fit",
+          "map.planarity_threshold",
+          "map.max_points_per_plane",
+          "map.max_voxels",
+          "map.sigma_gate"};
+}
+
+std::set<std::string> keyPaths(const YAML::Node& node, const std::string& prefix = "") {
+  std::set<std::string> out;
+  for (const auto& kv : node) {
+    const std::string path = prefix + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      const auto inner = keyPaths(kv.second, path + ".");
+      out.insert(inner.begin(), inner.end());
+    } else {
+      out.insert(path);
+    }
+  }
+  return out;
+}
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    run::parseRunConfig(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  FAIL("no ConfigError for:\n" << yaml);
+  return {};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+}  // namespace
+
+TEST_CASE("every shipped sensor config loads, is complete and matches the simulator") {
+  const std::string readme = slurp(sensorDir() / "README.md");
+  for (const char* name : kSensors) {
+    INFO(name);
+    const fs::path path = sensorDir() / (std::string(name) + ".yaml");
+    const run::RunConfig c = run::loadRunConfig(path.string());
+    CHECK(c.name == name);
+    CHECK(keyPaths(YAML::LoadFile(path.string())) == allKeys());
+
+    const sim::SensorSpec spec = sim::defaultSensorSpec(sim::parseSensorModel(name));
+    CHECK(c.lio.body_T_lidar.translation().isApprox(spec.body_T_lidar.translation(), 1e-12));
+    CHECK(c.lio.body_T_lidar.rotation().isApprox(spec.body_T_lidar.rotation(), 1e-12));
+    CHECK(c.input.accel_unit ==
+          (spec.imu_in_g ? AccelUnit::kStandardGravity : AccelUnit::kMetersPerSecondSquared));
+    CHECK(c.lio.min_range >= spec.range_min);  // the simulator's returns start at range_min
+    CHECK(c.lio.max_range <= spec.range_max);
+    CHECK(c.input.imu_topic.empty());  // auto-detection: runs on any recording of the sensor
+    CHECK(c.input.points_topic.empty());
+    // NOTES.md ranges.
+    CHECK(c.lio.downsample_voxel >= 0.3);
+    CHECK(c.lio.downsample_voxel <= 0.5);
+    CHECK(c.lio.map.voxel_size >= 0.5);
+    CHECK(c.lio.map.voxel_size <= 2.0);
+    CHECK(c.lio.range_sigma >= 0.02);
+    CHECK(c.lio.range_sigma <= 0.04);
+    CHECK(c.lio.bearing_sigma >= 0.05 * kPi / 180 - 1e-12);
+    CHECK(c.lio.bearing_sigma <= 0.1 * kPi / 180 + 1e-12);
+  }
+  for (const std::string& key : allKeys()) {
+    const std::string leaf = key.substr(key.find('.') + 1);
+    INFO(key);
+    CHECK(readme.find("`" + leaf + "`") != std::string::npos);
+  }
+  CHECK(readme.find("`quaternion`") != std::string::npos);
+}
+
+TEST_CASE("an empty config gives the documented defaults") {
+  const run::RunConfig c = run::parseRunConfig("", "empty");
+  const LioConfig d;
+  CHECK(c.lio.min_range == d.min_range);
+  CHECK(c.lio.downsample_voxel == d.downsample_voxel);
+  CHECK(c.lio.bearing_sigma == Approx(d.bearing_sigma).epsilon(1e-12));
+  CHECK(c.lio.map.voxel_size == d.map.voxel_size);
+  CHECK(c.lio.body_T_lidar.isApprox(Eigen::Isometry3d::Identity()));
+  CHECK(c.input.accel_unit == AccelUnit::kMetersPerSecondSquared);
+  CHECK(c.input.decode.time == io::TimeConvention::kAuto);
+  CHECK(c.input.decode.stamp == io::StampPosition::kSweepStart);
+  CHECK(c.output.odom_frame == "odom");
+  CHECK(c.output.child_frame == "base_link");
+}
+
+TEST_CASE("config values reach LioConfig in its units") {
+  const run::RunConfig c = run::parseRunConfig(R"(
+input: {time_convention: offset_time, stamp_position: end, imu_accel_unit: g}
+extrinsic: {translation: [1, 2, 3], rpy_deg: [0, 0, 90]}
+lidar_noise: {bearing_sigma_deg: 0.1}
+map: {max_layer: 2, max_voxels: 5000}
+)",
+                                               "inline");
+  CHECK(c.input.decode.time == io::TimeConvention::kOffsetTime);
+  CHECK(c.input.decode.stamp == io::StampPosition::kSweepEnd);
+  CHECK(c.input.accel_unit == AccelUnit::kStandardGravity);
+  CHECK(c.lio.body_T_lidar.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+  // Yaw 90 deg: the LiDAR's x axis is the IMU's y axis.
+  CHECK((c.lio.body_T_lidar.rotation() * Eigen::Vector3d::UnitX())
+            .isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  CHECK(c.lio.bearing_sigma == Approx(0.1 * kPi / 180));
+  CHECK(c.lio.map.max_layer == 2);
+  CHECK(c.lio.map.max_voxels == 5000);
+
+  const run::RunConfig q = run::parseRunConfig(
+      "extrinsic: {quaternion: [0, 0, 0.7071067811865476, 0.7071067811865476]}", "inline");
+  CHECK(q.lio.body_T_lidar.rotation().isApprox(c.lio.body_T_lidar.rotation(), 1e-12));
+}
+
+TEST_CASE("unknown keys are errors naming the key path") {
+  CHECK_THAT(errorOf("map: {voxel_sise: 1.0}"), Catch::Contains("map.voxel_sise") &&
+                                                    Catch::Contains("unknown key") &&
+                                                    Catch::Contains("test.yaml"));
+  CHECK_THAT(errorOf("mapp: {voxel_size: 1.0}"), Catch::Contains("mapp: unknown key"));
+  CHECK_THAT(errorOf("input: {imu_topc: /imu}"), Catch::Contains("input.imu_topc"));
+  CHECK_THAT(errorOf("extrinsic: {translation: [0, 0, 0], rpy: [0, 0, 0]}"),
+             Catch::Contains("extrinsic.rpy"));
+}
+
+TEST_CASE("bad values are errors naming the key") {
+  CHECK_THAT(errorOf("imu_noise: {gyro_noise: -1.0e-3}"),
+             Catch::Contains("imu_noise.gyro_noise") && Catch::Contains("> 0"));
+  CHECK_THAT(errorOf("lidar_noise: {range_sigma: 0}"), Catch::Contains("lidar_noise.range_sigma"));
+  CHECK_THAT(errorOf("preprocess: {min_range: 5, max_range: 2}"),
+             Catch::Contains("preprocess.min_range"));
+  CHECK_THAT(errorOf("preprocess: {downsample_voxel: abc}"),
+             Catch::Contains("preprocess.downsample_voxel") && Catch::Contains("abc"));
+  CHECK_THAT(errorOf("registration: {max_iterations: 0}"),
+             Catch::Contains("registration.max_iterations"));
+  CHECK_THAT(errorOf("registration: {max_iterations: 2.5}"),
+             Catch::Contains("registration.max_iterations"));
+  CHECK_THAT(errorOf("map: {max_voxels: -3}"), Catch::Contains("map.max_voxels"));
+  CHECK_THAT(errorOf("input: {time_convention: stamp}"),
+             Catch::Contains("input.time_convention") && Catch::Contains("stamp"));
+  CHECK_THAT(errorOf("input: {stamp_position: middle}"), Catch::Contains("input.stamp_position"));
+  CHECK_THAT(errorOf("input: {imu_accel_unit: ft/s^2}"), Catch::Contains("input.imu_accel_unit"));
+  CHECK_THAT(errorOf("extrinsic: {translation: [0, 0]}"),
+             Catch::Contains("extrinsic.translation") && Catch::Contains("3 numbers"));
+  CHECK_THAT(errorOf("extrinsic: {rpy_deg: [0, 0, 0], quaternion: [0, 0, 0, 1]}"),
+             Catch::Contains("not both"));
+  CHECK_THAT(errorOf("extrinsic: {quaternion: [0, 0, 0, 2]}"),
+             Catch::Contains("extrinsic.quaternion") && Catch::Contains("unit length"));
+  CHECK_THAT(errorOf("input: [1, 2]"), Catch::Contains("input: expected a map"));
+  CHECK_THAT(errorOf("map: {voxel_size: [1"), Catch::Contains("not valid YAML"));
+}
+
+TEST_CASE("a missing config file is a ConfigError naming it") {
+  CHECK_THROWS_WITH(run::loadRunConfig("/nonexistent/sensor.yaml"),
+                    Catch::Contains("/nonexistent/sensor.yaml"));
+}

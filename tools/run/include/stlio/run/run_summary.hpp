@@ -1,0 +1,48 @@
+#pragma once
+// What one run did, for DIR/summary.json (and the closing line on stderr). summary.json is the
+// one output besides timing.csv that carries wall-clock figures (per-scan ms, wall time).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "stlio/core/lio.hpp"
+#include "stlio/run/run_config.hpp"
+#include "stlio/run/topic_selection.hpp"
+
+namespace stlio::run {
+
+struct StageSamples {  // per processed scan, ms
+  std::vector<double> propagate, undistort, downsample, registration, map_update, total;
+  void add(const StageTimes& t);
+};
+
+struct RunSummary {
+  std::string bag;
+  std::string config_path;
+  RunConfig config;
+  SelectedTopics topics;
+  uint64_t scans_in = 0;         // point-cloud messages read
+  uint64_t scans_processed = 0;  // results from the estimator
+  uint64_t scans_with_pose = 0;
+  uint64_t scans_without_pose = 0;
+  uint64_t decode_errors = 0;           // clouds that could not be decoded (all points FILTERED)
+  uint64_t label_count_mismatches = 0;  // results whose labels did not match the point count
+  uint64_t imu_samples = 0;
+  AccelUnitCheck accel_check;
+  StageSamples stages;
+  double wall_seconds = 0;
+  LioState final_state = LioState::kInitialising;
+  std::string last_message;                // the estimator's last non-empty ScanResult::message
+  std::array<uint64_t, 4> label_counts{};  // STATIC, DYNAMIC, UNRELIABLE, FILTERED
+  std::vector<std::string> warnings;
+  std::string error;  // why the run failed (empty: success)
+};
+
+// Nearest-rank percentile (p in [0, 100]) of unsorted values; 0 for none.
+double percentile(std::vector<double> values, double p);
+
+// Pretty-printed JSON, keys in a fixed order.
+std::string summaryJson(const RunSummary& summary);
+
+}  // namespace stlio::run

@@ -1,0 +1,58 @@
+#pragma once
+// The per-scan output files of a run: outputs.bag (/stlio/labels, /stlio/odometry),
+// trajectory.tum and timing.csv, all written to the folder's .part names. Input scans are queued
+// in arrival order with their label clouds; each estimator result labels the oldest one, and a
+// scan that failed to decode is written as it is (all FILTERED) when its turn comes, so every
+// input scan gets exactly one labels message, in input order.
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "stlio/core/lio.hpp"
+#include "stlio/io/bag.hpp"
+#include "stlio/io/tum.hpp"
+#include "stlio/run/output_folder.hpp"
+#include "stlio/run/run_summary.hpp"
+#include "stlio/run/timing_csv.hpp"
+
+namespace stlio::run {
+
+inline constexpr const char* kLabelsTopic = "/stlio/labels";
+inline constexpr const char* kOdometryTopic = "/stlio/odometry";
+
+class ScanOutputs {
+ public:
+  // Counters and label counts go to `summary`, which must outlive this object.
+  ScanOutputs(OutputFolder& folder, const OutputConfig& frames, RunSummary& summary);
+
+  // An input scan, in arrival order: `decoded` false when the estimator will never see it.
+  void addInput(io::PointCloud2Message label_cloud, bool decoded);
+  // The estimator's result for the oldest decoded input scan.
+  void addResult(const ScanResult& result);
+  // Writes what is still queued (no result will come) and closes the files (still .part).
+  void finish();
+  // Set when a result could not be paired with an input scan by stamp (a core bug).
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  struct Pending {
+    io::PointCloud2Message cloud;
+    bool decoded = false;
+  };
+  void writeLabels(const io::PointCloud2Message& cloud);
+  void writeUnprocessed(const Pending& pending);
+  void flushUndecodedFront();
+
+  OutputConfig frames_;
+  RunSummary& summary_;
+  std::deque<Pending> pending_;
+  io::BagWriter bag_;
+  TimingCsv timing_;
+  std::string trajectory_path_;
+  std::vector<io::StampedPose> poses_;
+  std::vector<std::string> problems_;
+};
+
+}  // namespace stlio::run

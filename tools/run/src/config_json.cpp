@@ -1,0 +1,52 @@
+#include "config_json.hpp"
+
+#include <Eigen/Geometry>
+
+namespace stlio::run {
+
+nlohmann::ordered_json configJson(const RunConfig& c) {
+  constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+  using json = nlohmann::ordered_json;
+  const LioConfig& l = c.lio;
+  const Eigen::Quaterniond q(l.body_T_lidar.rotation());
+  const Eigen::Vector3d t = l.body_T_lidar.translation();
+  json j;
+  j["name"] = c.name;
+  j["input"] = {
+      {"imu_topic", c.input.imu_topic},
+      {"points_topic", c.input.points_topic},
+      {"time_convention", io::toString(c.input.decode.time)},
+      {"stamp_position", c.input.decode.stamp == io::StampPosition::kSweepEnd ? "end" : "start"},
+      {"imu_accel_unit", accelUnitName(c.input.accel_unit)},
+      {"sweep_period", c.input.decode.sweep_period},
+      {"rotation", c.input.decode.clockwise ? "clockwise" : "counterclockwise"}};
+  j["output"] = {{"odom_frame", c.output.odom_frame}, {"child_frame", c.output.child_frame}};
+  j["extrinsic"] = {{"translation", {t.x(), t.y(), t.z()}},
+                    {"quaternion", {q.x(), q.y(), q.z(), q.w()}}};
+  j["preprocess"] = {{"min_range", l.min_range},
+                     {"max_range", l.max_range},
+                     {"downsample_voxel", l.downsample_voxel}};
+  j["lidar_noise"] = {{"range_sigma", l.range_sigma},
+                      {"bearing_sigma_deg", l.bearing_sigma * kRadToDeg}};
+  j["imu_noise"] = {{"gyro_noise", l.gyro_noise},
+                    {"accel_noise", l.accel_noise},
+                    {"gyro_bias_walk", l.gyro_bias_walk},
+                    {"accel_bias_walk", l.accel_bias_walk}};
+  j["imu_init"] = {{"window", l.init.window},
+                   {"max_gyro_std", l.init.max_gyro_std},
+                   {"max_accel_std", l.init.max_accel_std}};
+  j["registration"] = {{"max_iterations", l.max_iterations},
+                       {"convergence_rotation", l.convergence_rotation},
+                       {"convergence_translation", l.convergence_translation},
+                       {"min_matches", l.min_matches}};
+  j["map"] = {{"voxel_size", l.map.voxel_size},
+              {"max_layer", l.map.max_layer},
+              {"min_points_to_fit", l.map.min_points_to_fit},
+              {"planarity_threshold", l.map.planarity_threshold},
+              {"max_points_per_plane", l.map.max_points_per_plane},
+              {"max_voxels", l.map.max_voxels},
+              {"sigma_gate", l.map.sigma_gate}};
+  return j;
+}
+
+}  // namespace stlio::run

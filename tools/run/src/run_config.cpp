@@ -1,0 +1,158 @@
+// Sensor YAML -> RunConfig. Absent keys keep the defaults of LioConfig / InputConfig /
+// OutputConfig, so a config file only needs what differs; every key is documented in
+// config/sensors/README.md.
+#include "stlio/run/run_config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "extrinsic_parse.hpp"
+#include "strict_yaml.hpp"
+
+namespace stlio::run {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+void readInput(StrictMap m, InputConfig& in) {
+  in.imu_topic = m.text("imu_topic", in.imu_topic);
+  in.points_topic = m.text("points_topic", in.points_topic);
+
+  const std::string convention = m.text("time_convention", "auto");
+  try {
+    in.decode.time = io::parseTimeConvention(convention);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(m.where("time_convention") + ": " + e.what());
+  }
+  const std::string stamp = m.text("stamp_position", "start");
+  if (stamp == "start") {
+    in.decode.stamp = io::StampPosition::kSweepStart;
+  } else if (stamp == "end") {
+    in.decode.stamp = io::StampPosition::kSweepEnd;
+  } else {
+    throw ConfigError(m.where("stamp_position") + ": '" + stamp + "' is not start or end");
+  }
+  const std::string unit = m.text("imu_accel_unit", "m/s^2");
+  if (unit == "m/s^2") {
+    in.accel_unit = AccelUnit::kMetersPerSecondSquared;
+  } else if (unit == "g") {
+    in.accel_unit = AccelUnit::kStandardGravity;
+  } else {
+    throw ConfigError(m.where("imu_accel_unit") + ": '" + unit + "' is not m/s^2 or g");
+  }
+  in.decode.sweep_period = m.positive("sweep_period", in.decode.sweep_period);
+  const std::string rotation = m.text("rotation", "clockwise");
+  if (rotation != "clockwise" && rotation != "counterclockwise")
+    throw ConfigError(m.where("rotation") + ": '" + rotation +
+                      "' is not clockwise or counterclockwise");
+  in.decode.clockwise = rotation == "clockwise";
+  m.finish();
+}
+
+void readOutput(StrictMap m, OutputConfig& out) {
+  out.odom_frame = m.text("odom_frame", out.odom_frame);
+  out.child_frame = m.text("child_frame", out.child_frame);
+  if (out.odom_frame.empty()) throw ConfigError(m.where("odom_frame") + ": must not be empty");
+  if (out.child_frame.empty()) throw ConfigError(m.where("child_frame") + ": must not be empty");
+  m.finish();
+}
+
+void readPreprocess(StrictMap m, LioConfig& c) {
+  c.min_range = m.nonNegative("min_range", c.min_range);
+  c.max_range = m.positive("max_range", c.max_range);
+  if (!(c.min_range < c.max_range))
+    throw ConfigError(m.where("min_range") + ": must be below max_range (" +
+                      std::to_string(c.min_range) + " >= " + std::to_string(c.max_range) + ")");
+  c.downsample_voxel = m.positive("downsample_voxel", c.downsample_voxel);
+  m.finish();
+}
+
+void readLidarNoise(StrictMap m, LioConfig& c) {
+  c.range_sigma = m.positive("range_sigma", c.range_sigma);
+  c.bearing_sigma = m.positive("bearing_sigma_deg", c.bearing_sigma / kDegToRad) * kDegToRad;
+  m.finish();
+}
+
+void readImuNoise(StrictMap m, LioConfig& c) {
+  c.gyro_noise = m.positive("gyro_noise", c.gyro_noise);
+  c.accel_noise = m.positive("accel_noise", c.accel_noise);
+  c.gyro_bias_walk = m.positive("gyro_bias_walk", c.gyro_bias_walk);
+  c.accel_bias_walk = m.positive("accel_bias_walk", c.accel_bias_walk);
+  m.finish();
+}
+
+void readImuInit(StrictMap m, ImuInitOptions& o) {
+  o.window = m.positive("window", o.window);
+  o.max_gyro_std = m.positive("max_gyro_std", o.max_gyro_std);
+  o.max_accel_std = m.positive("max_accel_std", o.max_accel_std);
+  m.finish();
+}
+
+void readRegistration(StrictMap m, LioConfig& c) {
+  c.max_iterations = m.integer("max_iterations", c.max_iterations, 1, 100);
+  c.convergence_rotation = m.positive("convergence_rotation", c.convergence_rotation);
+  c.convergence_translation = m.positive("convergence_translation", c.convergence_translation);
+  c.min_matches = m.integer("min_matches", c.min_matches, 1, 1000000);
+  m.finish();
+}
+
+void readMap(StrictMap m, VoxelMapConfig& c) {
+  c.voxel_size = m.positive("voxel_size", c.voxel_size);
+  c.max_layer = m.integer("max_layer", c.max_layer, 0, 8);
+  c.min_points_to_fit = m.integer("min_points_to_fit", c.min_points_to_fit, 3, 100000);
+  c.planarity_threshold = m.positive("planarity_threshold", c.planarity_threshold);
+  c.max_points_per_plane =
+      m.integer("max_points_per_plane", c.max_points_per_plane, c.min_points_to_fit, 100000000);
+  const long long max_voxels = m.get<long long>("max_voxels", static_cast<long long>(c.max_voxels));
+  if (max_voxels < 1)
+    throw ConfigError(m.where("max_voxels") + ": must be an integer >= 1 (got " +
+                      std::to_string(max_voxels) + ")");
+  c.max_voxels = static_cast<size_t>(max_voxels);
+  c.sigma_gate = m.positive("sigma_gate", c.sigma_gate);
+  m.finish();
+}
+
+}  // namespace
+
+const char* accelUnitName(AccelUnit unit) {
+  return unit == AccelUnit::kStandardGravity ? "g" : "m/s^2";
+}
+
+RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": not valid YAML: " + e.what());
+  }
+  RunConfig config;
+  try {
+    StrictMap top(root, "");
+    config.name = top.text("name", "");
+    config.description = top.text("description", "");
+    readInput(top.child("input"), config.input);
+    readOutput(top.child("output"), config.output);
+    config.lio.body_T_lidar = readExtrinsic(top.child("extrinsic"));
+    readPreprocess(top.child("preprocess"), config.lio);
+    readLidarNoise(top.child("lidar_noise"), config.lio);
+    readImuNoise(top.child("imu_noise"), config.lio);
+    readImuInit(top.child("imu_init"), config.lio.init);
+    readRegistration(top.child("registration"), config.lio);
+    readMap(top.child("map"), config.lio.map);
+    top.finish();
+  } catch (const ConfigError& e) {
+    throw ConfigError(origin + ": " + e.what());
+  }
+  return config;
+}
+
+RunConfig loadRunConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read config '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseRunConfig(text.str(), path);
+}
+
+}  // namespace stlio::run

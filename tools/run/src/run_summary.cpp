@@ -1,0 +1,89 @@
+#include "stlio/run/run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "config_json.hpp"
+
+namespace stlio::run {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json statsJson(const std::vector<double>& ms) {
+  json j;
+  j["median"] = percentile(ms, 50);
+  j["p95"] = percentile(ms, 95);
+  j["max"] = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
+  return j;
+}
+
+json accelJson(const AccelUnitCheck& c, AccelUnit unit) {
+  json j;
+  j["configured"] = accelUnitName(unit);
+  j["evaluated"] = c.evaluated;
+  j["consistent"] = c.consistent;
+  j["static_magnitude"] = c.static_magnitude;
+  j["message"] = c.message;
+  return j;
+}
+
+}  // namespace
+
+void StageSamples::add(const StageTimes& t) {
+  propagate.push_back(t.propagate);
+  undistort.push_back(t.undistort);
+  downsample.push_back(t.downsample);
+  registration.push_back(t.registration);
+  map_update.push_back(t.map_update);
+  total.push_back(t.total());
+}
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(values.size()));
+  const size_t index = static_cast<size_t>(std::max(rank, 1.0)) - 1;
+  return values[std::min(index, values.size() - 1)];
+}
+
+std::string summaryJson(const RunSummary& s) {
+  json j;
+  j["status"] = s.error.empty() ? "ok" : "error";
+  j["error"] = s.error;
+  j["input_bag"] = s.bag;
+  j["config_file"] = s.config_path;
+  j["topics"] = {{"imu", s.topics.imu},
+                 {"points", s.topics.points},
+                 {"points_type", s.topics.points_datatype}};
+  j["scans"] = {{"in", s.scans_in},
+                {"processed", s.scans_processed},
+                {"with_pose", s.scans_with_pose},
+                {"without_pose", s.scans_without_pose},
+                {"decode_errors", s.decode_errors},
+                {"label_count_mismatches", s.label_count_mismatches}};
+  j["imu"] = {{"samples", s.imu_samples},
+              {"accel_unit_check", accelJson(s.accel_check, s.config.input.accel_unit)}};
+  j["final_state"] = toString(s.final_state);
+  j["last_estimator_message"] = s.last_message;
+  j["labels"] = {{"STATIC", s.label_counts[kStatic]},
+                 {"DYNAMIC", s.label_counts[kDynamic]},
+                 {"UNRELIABLE", s.label_counts[kUnreliable]},
+                 {"FILTERED", s.label_counts[kFiltered]}};
+  // Wall-clock figures: the only part of the outputs that changes between identical runs.
+  json timing;
+  timing["wall_time_s"] = s.wall_seconds;
+  timing["ms_per_scan"] = {{"total", statsJson(s.stages.total)},
+                           {"propagate", statsJson(s.stages.propagate)},
+                           {"undistort", statsJson(s.stages.undistort)},
+                           {"downsample", statsJson(s.stages.downsample)},
+                           {"registration", statsJson(s.stages.registration)},
+                           {"map_update", statsJson(s.stages.map_update)}};
+  j["timing"] = timing;
+  j["warnings"] = s.warnings;
+  j["config"] = configJson(s.config);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace stlio::run

@@ -1,0 +1,190 @@
+#include "stlio/run/runner.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "stlio/io/bag.hpp"
+#include "stlio/io/imu_convert.hpp"
+#include "stlio/run/accel_unit_watch.hpp"
+#include "stlio/run/error_log.hpp"
+#include "stlio/run/label_cloud.hpp"
+#include "stlio/run/output_folder.hpp"
+#include "stlio/run/progress_bar.hpp"
+#include "stlio/run/scan_outputs.hpp"
+#include "stlio/run/topic_selection.hpp"
+
+namespace stlio::run {
+namespace {
+
+// The state of one run while the bag streams through it.
+class Session {
+ public:
+  Session(const RunOptions& options, RunSummary& summary, OutputFolder& folder, uint64_t messages)
+      : options_(options),
+        summary_(summary),
+        lio_(summary.config.lio),
+        outputs_(folder, summary.config.output, summary),
+        accel_(summary.config.input.accel_unit, summary.config.lio.init.window),
+        progress_(options.progress ? stderr : nullptr, messages) {}
+
+  io::BagHandlers handlers() {
+    io::BagHandlers h;
+    h.imu = [this](const std::string&, int64_t, const io::ImuMessage& m) { onImu(m); };
+    h.cloud = [this](const std::string&, int64_t, const io::PointCloud2Message& m) {
+      onScan(m.header.stamp_ns, labelCloudFrom(m),
+             [&] { return io::decodePointCloud2(m, summary_.config.input.decode); });
+    };
+    h.livox = [this](const std::string&, int64_t, const io::LivoxCustomMessage& m) {
+      onScan(m.header.stamp_ns, labelCloudFrom(m), [&] { return io::decodeLivoxCustom(m); });
+    };
+    return h;
+  }
+
+  // Ends the bar's line also when the bag turns out unreadable half way.
+  ~Session() { progress_.finish(); }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  void finish() {
+    progress_.finish();
+    for (const ScanResult& r : lio_.flush()) onResult(r);
+    outputs_.finish();
+    if (auto check = accel_.finish()) onAccelCheck(*check);
+    if (auto line = decode_log_.finish()) warn("point cloud decode errors: " + *line);
+    for (const std::string& p : outputs_.problems()) warn(p);
+  }
+
+ private:
+  void warn(const std::string& text) {
+    summary_.warnings.push_back(text);
+    print("warning: " + text);
+  }
+  void note(const std::string& text) {
+    if (!options_.quiet) print(text);
+  }
+  void print(const std::string& text) {
+    if (options_.log == nullptr) return;
+    progress_.interrupt();
+    *options_.log << "stlio-run: " << text << '\n';
+  }
+
+  void onImu(const io::ImuMessage& m) {
+    ++summary_.imu_samples;
+    if (auto check = accel_.add(io::toImuSample(m, AccelUnit::kMetersPerSecondSquared)))
+      onAccelCheck(*check);
+    lio_.addImu(io::toImuSample(m, summary_.config.input.accel_unit));
+    drain();
+  }
+
+  template <class Decode>
+  void onScan(int64_t stamp_ns, io::PointCloud2Message label_cloud, const Decode& decode) {
+    ++summary_.scans_in;
+    try {
+      Scan scan = decode();
+      outputs_.addInput(std::move(label_cloud), true);
+      lio_.addScan(std::move(scan));
+    } catch (const io::DecodeError& e) {
+      ++summary_.decode_errors;
+      outputs_.addInput(std::move(label_cloud), false);
+      if (auto line = decode_log_.report(stamp_ns, e.what()))
+        print("warning: cannot decode the point cloud at " + *line);
+    }
+    drain();
+  }
+
+  void drain() {
+    while (lio_.ready()) onResult(lio_.processNext());
+    ++messages_done_;
+    progress_.update(messages_done_, summary_.scans_in);
+  }
+
+  void onResult(const ScanResult& r) {
+    if (r.has_pose && !initialised_) {
+      initialised_ = true;
+      // A message here is the initialisation's fallback (e.g. no stationary start): a warning.
+      const std::string what = "initialised at the scan stamped " + formatStamp(r.header_stamp_ns);
+      if (r.message.empty()) {
+        note(what);
+      } else {
+        warn(what + ": " + r.message);
+      }
+    }
+    outputs_.addResult(r);
+  }
+
+  void onAccelCheck(const AccelUnitCheck& check) {
+    summary_.accel_check = check;
+    if (!check.consistent)
+      warn(check.message + " (config key input.imu_accel_unit is " +
+           accelUnitName(summary_.config.input.accel_unit) + ")");
+  }
+
+  const RunOptions& options_;
+  RunSummary& summary_;
+  Lio lio_;
+  ScanOutputs outputs_;
+  AccelUnitWatch accel_;
+  ProgressBar progress_;
+  RateLimitedLog decode_log_;
+  uint64_t messages_done_ = 0;
+  bool initialised_ = false;
+};
+
+std::string failureOf(const RunSummary& s) {
+  if (s.scans_in == 0) return "no point clouds on " + s.topics.points;
+  if (s.scans_with_pose == 0) {
+    if (s.decode_errors == s.scans_in)
+      return "none of the " + std::to_string(s.scans_in) + " point clouds could be decoded";
+    return "the estimator never produced a pose (still " + std::string(toString(s.final_state)) +
+           " after " + std::to_string(s.scans_processed) + " scans; is there a stationary start " +
+           "and IMU data covering the scans?)" +
+           (s.last_message.empty() ? std::string() : ": " + s.last_message);
+  }
+  return {};
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw OutputError("cannot write '" + path + "'");
+}
+
+}  // namespace
+
+RunSummary runBag(const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  RunSummary summary;
+  summary.bag = options.bag;
+  summary.config_path = options.config_path;
+  summary.config = loadRunConfig(options.config_path);
+
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(options.bag, ec))
+    throw RunError("no such bag file: '" + options.bag + "'");
+  const io::BagReader bag(options.bag);
+  const InputConfig& in = summary.config.input;
+  summary.topics =
+      selectTopics(bag.topics(), options.imu_topic.empty() ? in.imu_topic : options.imu_topic,
+                   options.points_topic.empty() ? in.points_topic : options.points_topic);
+  if (summary.topics.imu_messages == 0)
+    throw RunError("the IMU topic " + summary.topics.imu + " has no messages");
+
+  OutputFolder folder(options.out_dir);
+  {
+    Session session(options, summary, folder,
+                    summary.topics.imu_messages + summary.topics.points_messages);
+    bag.read({summary.topics.imu, summary.topics.points}, session.handlers());
+    session.finish();
+  }
+  summary.error = failureOf(summary);
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  writeText(folder.partPath("summary.json"), summaryJson(summary));
+  folder.commit();
+  return summary;
+}
+
+}  // namespace stlio::run

@@ -1,0 +1,95 @@
+#include "stlio/run/scan_outputs.hpp"
+
+#include <algorithm>
+
+#include "stlio/run/label_cloud.hpp"
+#include "stlio/run/odometry_output.hpp"
+
+namespace stlio::run {
+
+ScanOutputs::ScanOutputs(OutputFolder& folder, const OutputConfig& frames, RunSummary& summary)
+    : frames_(frames),
+      summary_(summary),
+      bag_(folder.partPath("outputs.bag")),
+      timing_(folder.partPath("timing.csv")),
+      trajectory_path_(folder.partPath("trajectory.tum")) {}
+
+void ScanOutputs::addInput(io::PointCloud2Message label_cloud, bool decoded) {
+  pending_.push_back({std::move(label_cloud), decoded});
+  flushUndecodedFront();
+}
+
+void ScanOutputs::writeLabels(const io::PointCloud2Message& cloud) {
+  const uint32_t n = labelPointCount(cloud);
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint8_t label = cloud.data[size_t{i} * kLabelPointStep + kLabelOffset];
+    ++summary_.label_counts[std::min<uint8_t>(label, kFiltered)];
+  }
+  // Receive time = the input's stamp: the labels describe the input scan.
+  bag_.write(kLabelsTopic, cloud.header.stamp_ns, cloud);
+}
+
+void ScanOutputs::writeUnprocessed(const Pending& pending) {
+  writeLabels(pending.cloud);  // its labels are all still FILTERED
+  timing_.addUnprocessed(pending.cloud.header.stamp_ns, labelPointCount(pending.cloud),
+                         pending.decoded ? "no_result" : "decode_error");
+}
+
+void ScanOutputs::flushUndecodedFront() {
+  while (!pending_.empty() && !pending_.front().decoded) {
+    writeUnprocessed(pending_.front());
+    pending_.pop_front();
+  }
+}
+
+void ScanOutputs::addResult(const ScanResult& result) {
+  // Results come in input order; an input without its result would be a core bug, reported and
+  // written unlabelled rather than mislabelled with another scan's labels.
+  while (!pending_.empty() && pending_.front().decoded &&
+         pending_.front().cloud.header.stamp_ns != result.header_stamp_ns) {
+    problems_.push_back("no estimator result for the scan stamped " +
+                        formatStamp(pending_.front().cloud.header.stamp_ns));
+    writeUnprocessed(pending_.front());
+    pending_.pop_front();
+    flushUndecodedFront();
+  }
+  if (pending_.empty()) {
+    problems_.push_back("estimator result for an unknown scan stamped " +
+                        formatStamp(result.header_stamp_ns));
+    return;
+  }
+  Pending scan = std::move(pending_.front());
+  pending_.pop_front();
+
+  ++summary_.scans_processed;
+  summary_.final_state = result.state;
+  if (!result.message.empty()) summary_.last_message = result.message;
+  summary_.stages.add(result.times);
+  if (!setLabels(scan.cloud, result.labels)) ++summary_.label_count_mismatches;
+  writeLabels(scan.cloud);
+  timing_.add(result, labelPointCount(scan.cloud));
+  if (result.has_pose) {
+    ++summary_.scans_with_pose;
+    const io::OdometryMessage odom = toOdometry(result, frames_);
+    bag_.write(kOdometryTopic, odom.header.stamp_ns, odom);
+    poses_.push_back(toStampedPose(result));
+  } else {
+    ++summary_.scans_without_pose;
+  }
+  flushUndecodedFront();
+}
+
+void ScanOutputs::finish() {
+  while (!pending_.empty()) {
+    if (pending_.front().decoded)
+      problems_.push_back("no estimator result for the scan stamped " +
+                          formatStamp(pending_.front().cloud.header.stamp_ns));
+    writeUnprocessed(pending_.front());
+    pending_.pop_front();
+  }
+  bag_.close();
+  timing_.close();
+  io::writeTum(trajectory_path_, poses_);
+}
+
+}  // namespace stlio::run

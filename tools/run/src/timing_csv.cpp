@@ -1,0 +1,45 @@
+#include "stlio/run/timing_csv.hpp"
+
+#include <cinttypes>
+#include <cstdio>
+#include <stdexcept>
+
+namespace stlio::run {
+
+std::string formatStamp(int64_t stamp_ns) {
+  const bool negative = stamp_ns < 0;
+  const uint64_t magnitude =
+      negative ? uint64_t(0) - static_cast<uint64_t>(stamp_ns) : static_cast<uint64_t>(stamp_ns);
+  char text[48];
+  std::snprintf(text, sizeof text, "%s%" PRIu64 ".%09" PRIu64, negative ? "-" : "",
+                magnitude / 1000000000u, magnitude % 1000000000u);
+  return text;
+}
+
+TimingCsv::TimingCsv(const std::string& path) : path_(path), out_(path, std::ios::trunc) {
+  if (!out_) throw std::runtime_error("cannot create '" + path + "'");
+  out_ << kTimingColumns << '\n';
+}
+
+void TimingCsv::add(const ScanResult& r, uint32_t input_points) {
+  const StageTimes& t = r.times;
+  char line[512];
+  std::snprintf(line, sizeof line, "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%s\n",
+                formatStamp(r.header_stamp_ns).c_str(), t.propagate, t.undistort, t.downsample,
+                t.registration, t.map_update, t.total(), input_points, r.downsampled_points,
+                r.matched_points, r.iterations, r.degeneracy_rotation, r.degeneracy_position,
+                r.condition_rotation, r.condition_position, toString(r.state));
+  out_ << line;
+}
+
+void TimingCsv::addUnprocessed(int64_t header_stamp_ns, uint32_t input_points, const char* state) {
+  out_ << formatStamp(header_stamp_ns) << ",0,0,0,0,0,0," << input_points << ",0,0,0,0,0,0,0," << state
+       << '\n';
+}
+
+void TimingCsv::close() {
+  out_.close();
+  if (!out_) throw std::runtime_error("error while writing '" + path_ + "'");
+}
+
+}  // namespace stlio::run
