@@ -1,5 +1,6 @@
 # stlio_core: the estimator. Plain data in, plain data out: no DDS, no bags, no YAML.
 find_package(tsl-robin-map REQUIRED)
+find_package(TBB REQUIRED)
 
 # The voxel map's sources are listed in their own file (sets STLIO_VOXEL_MAP_SOURCES / _LIBS).
 include(${CMAKE_CURRENT_SOURCE_DIR}/voxel_map_sources.cmake OPTIONAL)
@@ -19,5 +20,5 @@ add_library(stlio_core STATIC
 )
 target_include_directories(stlio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(stlio_core PUBLIC Eigen3::Eigen PRIVATE tsl::robin_map
+target_link_libraries(stlio_core PUBLIC Eigen3::Eigen PRIVATE tsl::robin_map TBB::tbb
                       ${STLIO_VOXEL_MAP_LIBS} stlio_warnings)

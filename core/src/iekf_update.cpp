@@ -4,6 +4,9 @@
 #include <Eigen/Eigenvalues>
 #include <limits>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace stlio {
 namespace {
 
@@ -16,28 +19,45 @@ struct NormalEquations {
   int count = 0;
 };
 
-// Residuals r = n . (R p_b + t - c); dr/d(theta) = -n^T R [p_b]x, dr/dt = n^T. Accumulated in
-// point order, so the sums (and the whole filter) are bit-reproducible.
+// Residuals r = n . (R p_b + t - c); dr/d(theta) = -n^T R [p_b]x, dr/dt = n^T. Points are
+// matched in parallel into per-point slots, then summed in point order, so the sums (and the
+// whole filter) are bit-reproducible whatever the thread count.
+struct PointTerm {
+  Vector6d h;
+  double weight;
+  double residual;
+};
+
 NormalEquations linearise(const FilterState& x, const std::vector<RegistrationPoint>& points,
                           const VoxelMap& map, const std::vector<uint8_t>& use,
-                          std::vector<uint8_t>& matched) {
+                          std::vector<uint8_t>& matched, std::vector<PointTerm>& terms) {
+  terms.resize(points.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t i = range.begin(); i < range.end(); ++i) {
+                        matched[i] = 0;
+                        if (!use[i]) continue;
+                        PointWithCov q;
+                        q.point = x.rotation * points[i].body + x.position;
+                        q.cov = x.rotation * points[i].body_cov * x.rotation.transpose();
+                        const auto m = map.match(q);
+                        if (!m) continue;
+                        matched[i] = 1;
+                        const Eigen::Vector3d& n = m->plane.normal;
+                        PointTerm& t = terms[i];
+                        t.h.head<3>() =
+                            -(n.transpose() * x.rotation * skew(points[i].body)).transpose();
+                        t.h.tail<3>() = n;
+                        t.weight = 1.0 / (m->sigma * m->sigma);
+                        t.residual = m->distance;
+                      }
+                    });
   NormalEquations ne;
   for (size_t i = 0; i < points.size(); ++i) {
-    matched[i] = 0;
-    if (!use[i]) continue;
-    PointWithCov q;
-    q.point = x.rotation * points[i].body + x.position;
-    q.cov = x.rotation * points[i].body_cov * x.rotation.transpose();
-    const auto m = map.match(q);
-    if (!m) continue;
-    matched[i] = 1;
-    const Eigen::Vector3d& n = m->plane.normal;
-    Vector6d h;
-    h.head<3>() = -(n.transpose() * x.rotation * skew(points[i].body)).transpose();
-    h.tail<3>() = n;
-    const double w = 1.0 / (m->sigma * m->sigma);
-    ne.HtWH.noalias() += w * h * h.transpose();
-    ne.HtWr.noalias() += w * h * m->distance;
+    if (!matched[i]) continue;
+    const PointTerm& t = terms[i];
+    ne.HtWH.noalias() += t.weight * t.h * t.h.transpose();
+    ne.HtWr.noalias() += t.weight * t.h * t.residual;
     ++ne.count;
   }
   return ne;
@@ -61,6 +81,7 @@ IekfResult iekfUpdate(FilterState& state, const std::vector<RegistrationPoint>& 
   const Matrix18d prior_info = prior.cov.inverse();
   FilterState x = prior;
   std::vector<uint8_t> use(points.size(), 1);
+  std::vector<PointTerm> terms;
   result.matched_mask.assign(points.size(), 0);
   Matrix18d A = prior_info;
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -71,7 +92,7 @@ IekfResult iekfUpdate(FilterState& state, const std::vector<RegistrationPoint>& 
       pose.translation() = x.position;
       selector(it, pose, use);
     }
-    const NormalEquations ne = linearise(x, points, map, use, result.matched_mask);
+    const NormalEquations ne = linearise(x, points, map, use, result.matched_mask, terms);
     result.iterations = it + 1;
     result.matched = ne.count;
     if (ne.count < options.min_matches) {
