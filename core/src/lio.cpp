@@ -43,6 +43,7 @@ struct Lio::Impl {
   LioConfig config;
   ImuNoise noise;
   VoxelMap map;
+  VoxelDownsampler downsampler;
   FilterState state;
   bool initialised = false;
   std::deque<ImuSample> imu;  // front: the last sample at or before state.time once initialised
@@ -165,7 +166,7 @@ struct Lio::Impl {
 
     t0 = Clock::now();
     const std::vector<uint8_t> in_range = rangeMask(scan);
-    const Downsampled ds = voxelDownsample(body, config.downsample_voxel, &in_range);
+    const Downsampled ds = downsampler.run(body, config.downsample_voxel, &in_range);
     const std::vector<RegistrationPoint> reg = registrationPoints(scan, body, ds.kept);
     result.downsampled_points = static_cast<int>(reg.size());
     result.times.downsample = msSince(t0);

@@ -1,9 +1,14 @@
 #pragma once
-// Integer voxel coordinates and their hash (shared by downsampling and the voxel map).
+// Integer voxel coordinates and their hash, shared by the downsampler and the voxel map.
+//
+// tsl::robin_map sizes its table in powers of two and uses the low bits of the hash, so the hash
+// must mix every input bit into them (splitmix64's finaliser); a XOR of prime products is weak
+// there for neighbouring cells.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 namespace stlio {
 
@@ -13,18 +18,28 @@ struct VoxelKey {
 };
 
 struct VoxelKeyHash {
-  size_t operator()(const VoxelKey& k) const {
-    // Large primes (Teschner et al. 2003): cheap and well spread for neighbouring cells.
-    return (static_cast<size_t>(static_cast<uint32_t>(k.x)) * 73856093u) ^
-           (static_cast<size_t>(static_cast<uint32_t>(k.y)) * 19349669u) ^
-           (static_cast<size_t>(static_cast<uint32_t>(k.z)) * 83492791u);
+  size_t operator()(const VoxelKey& k) const noexcept {
+    const auto mix = [](uint64_t h) {
+      h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
+      return h ^ (h >> 31);
+    };
+    const uint64_t xy = (uint64_t{static_cast<uint32_t>(k.x)} << 32) | static_cast<uint32_t>(k.y);
+    return static_cast<size_t>(mix(xy ^ mix(static_cast<uint32_t>(k.z) + 0x9e3779b97f4a7c15ULL)));
   }
 };
 
-inline VoxelKey voxelKeyOf(const Eigen::Vector3d& p, double inverse_size) {
-  return {static_cast<int32_t>(std::floor(p.x() * inverse_size)),
-          static_cast<int32_t>(std::floor(p.y() * inverse_size)),
-          static_cast<int32_t>(std::floor(p.z() * inverse_size))};
+// The voxel holding p: floor(p / size). std::nullopt for non-finite points and for coordinates
+// beyond +-2^30 voxels, where the conversion to int32_t would be undefined.
+inline std::optional<VoxelKey> voxelKeyOf(const Eigen::Vector3d& p, double inverse_size) {
+  constexpr double kLimit = 1073741824.0;  // 2^30
+  int32_t index[3];
+  for (int a = 0; a < 3; ++a) {
+    const double s = std::floor(p(a) * inverse_size);
+    if (!(std::abs(s) < kLimit)) return std::nullopt;  // also NaN
+    index[a] = static_cast<int32_t>(s);
+  }
+  return VoxelKey{index[0], index[1], index[2]};
 }
 
 }  // namespace stlio

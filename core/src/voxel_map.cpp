@@ -12,7 +12,6 @@
 namespace stlio {
 namespace {
 
-using voxel_map_detail::RootKey;
 using voxel_map_detail::TreeParams;
 using voxel_map_detail::VoxelTree;
 
@@ -40,9 +39,9 @@ TreeParams treeParams(const VoxelMapConfig& c) {
 VoxelMap::Impl::Impl(const VoxelMapConfig& c)
     : config(c), params(treeParams(c)), inverse_size(1 / c.voxel_size) {}
 
-int32_t VoxelMap::Impl::findOrCreate(const RootKey& key) {
-  const auto [it, inserted] = index.try_emplace(key, -1);
-  if (!inserted) return it->second;
+voxel_map_detail::RootEntry& VoxelMap::Impl::findOrCreate(const VoxelKey& key) {
+  const auto [it, inserted] = index.try_emplace(key);
+  if (!inserted) return it.value();
   int32_t slot;
   if (!free_slots.empty()) {
     slot = free_slots.back();
@@ -53,11 +52,11 @@ int32_t VoxelMap::Impl::findOrCreate(const RootKey& key) {
     keys.emplace_back();
     links.emplace_back();
   }
-  it.value() = slot;
+  it.value().slot = slot;
   keys[slot] = key;
   const Eigen::Vector3d corner(key.x, key.y, key.z);
   trees[slot] = VoxelTree(corner * config.voxel_size, config.voxel_size);
-  return slot;
+  return it.value();
 }
 
 void VoxelMap::Impl::unlink(int32_t slot) {
@@ -95,30 +94,35 @@ VoxelMap& VoxelMap::operator=(VoxelMap&&) noexcept = default;
 
 void VoxelMap::insert(const std::vector<PointWithCov>& points) {
   Impl& m = *impl_;
+  if (++m.epoch == 0) {  // wrapped after 2^32 calls: no entry may claim the new epoch
+    for (auto it = m.index.begin(); it != m.index.end(); ++it) it.value().epoch = 0;
+    m.epoch = 1;
+  }
   // 1. Each point's root, created if new. Consecutive points often share a voxel: the hash
   //    lookup is skipped then.
   m.point_batch.assign(points.size(), -1);
-  RootKey last_key;
+  VoxelKey last_key;
   int32_t last_batch = -1;
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].cov.allFinite()) continue;
-    const std::optional<RootKey> key = voxel_map_detail::rootKeyOf(points[i].point, m.inverse_size);
+    const std::optional<VoxelKey> key = voxelKeyOf(points[i].point, m.inverse_size);
     if (!key) continue;  // non-finite or absurdly far
     if (last_batch < 0 || !(*key == last_key)) {
-      const int32_t slot = m.findOrCreate(*key);
-      if (m.links[slot].batch < 0) {
-        m.links[slot].batch = static_cast<int32_t>(m.batch.size());
-        m.batch.push_back(slot);
+      voxel_map_detail::RootEntry& entry = m.findOrCreate(*key);
+      if (entry.epoch != m.epoch) {
+        entry.epoch = m.epoch;
+        entry.batch = static_cast<int32_t>(m.batch.size());
+        m.batch.push_back(entry.slot);
       }
       last_key = *key;
-      last_batch = m.links[slot].batch;
+      last_batch = entry.batch;
     }
     m.point_batch[i] = last_batch;
   }
 
   // 2. The points grouped by root, each group in input order (a stable counting sort): a root's
   //    octree stays in cache while its points go in, and every node still sees its points in
-  //    input order, so the result is that of inserting them one by one.
+  //    input order, so the result is that of inserting them one by one (roots are independent).
   const size_t roots = m.batch.size();
   m.offsets.assign(roots + 1, 0);
   for (const int32_t b : m.point_batch) {
@@ -130,8 +134,12 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
     const int32_t b = m.point_batch[i];
     if (b >= 0) m.order[m.offsets[b]++] = static_cast<int32_t>(i);
   }
-  // offsets[b] now ends group b; group b starts where group b - 1 ends.
+  // 3. Each root's points into its octree, then its refits. offsets[b] now ends group b; group b
+  //    starts where group b - 1 ends.
   for (size_t b = 0; b < roots; ++b) {
+    // Two steps ahead for the tree object (it holds the node pointer), one for its nodes.
+    if (b + 2 < roots) __builtin_prefetch(&m.trees[m.batch[b + 2]]);
+    if (b + 1 < roots) m.trees[m.batch[b + 1]].prefetch();
     const int32_t slot = m.batch[b];
     VoxelTree& tree = m.trees[slot];
     for (int32_t k = b == 0 ? 0 : m.offsets[b - 1]; k < m.offsets[b]; ++k) {
@@ -139,12 +147,17 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
       tree.add(p.point, p.cov, m.params);
     }
     m.planes -= tree.planes().size();
-    tree.finishBatch(m.params);
+    const bool rebuilt = tree.finishBatch(m.params);
     m.planes += tree.planes().size();
-    m.links[slot].batch = -1;
+    if (rebuilt) {
+      voxel_map_detail::RootEntry& entry =
+          m.index.find(m.keys[slot]).value();  // no insertion since step 1
+      entry.planes = tree.planes().data();
+      entry.plane_count = static_cast<int32_t>(tree.planes().size());
+    }
   }
 
-  // 3. Recency: every point counts as an update of its root, even one a frozen node ignores (a
+  // 4. Recency: every point counts as an update of its root, even one a frozen node ignores (a
   //    well-observed area around the sensor must not be the first to be forgotten). Touching the
   //    roots in the order of their last point gives the order per-point touches would.
   m.seen.assign(roots, 0);

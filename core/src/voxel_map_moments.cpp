@@ -96,9 +96,8 @@ std::optional<Plane> PlaneMoments::fit(double planarity_threshold) const {
 
   // In the eigenbasis, t(ef; gh) = sum q'_e q'_f C'_gh = w(u_e, u_f)^T tq w(u_g, u_h).
   const Eigen::Vector3d u0 = u.col(0), u1 = u.col(1), u2 = u.col(2);
-  const Vector6d w00 = pairWeights(u0, u0), w01 = pairWeights(u0, u1),
-                 w02 = pairWeights(u0, u2), w11 = pairWeights(u1, u1),
-                 w12 = pairWeights(u1, u2), w22 = pairWeights(u2, u2);
+  const Vector6d w00 = pairWeights(u0, u0), w01 = pairWeights(u0, u1), w02 = pairWeights(u0, u2),
+                 w11 = pairWeights(u1, u1), w12 = pairWeights(u1, u2), w22 = pairWeights(u2, u2);
   const Vector6d row00 = tq.transpose() * w00;  // t(00; gh) = row00 . w_gh
   const Vector6d col00 = tq * w00;              // t(ef; 00) = w_ef . col00
   const Vector6d col01 = tq * w01, col02 = tq * w02;
@@ -117,8 +116,8 @@ std::optional<Plane> PlaneMoments::fit(double planarity_threshold) const {
   const Eigen::Matrix3d v0 = unpackSymmetric(q1.transpose() * u0);
   const Eigen::Matrix3d v1 = unpackSymmetric(q1.transpose() * u1);
   const Eigen::Matrix3d v2 = unpackSymmetric(q1.transpose() * u2);
-  const Eigen::Matrix3d normal_center = g1 / n * u1 * (v0 * u1 + v1 * u0).transpose() +
-                                        g2 / n * u2 * (v0 * u2 + v2 * u0).transpose();
+  const Eigen::Matrix3d normal_center =
+      g1 / n * u1 * (v0 * u1 + v1 * u0).transpose() + g2 / n * u2 * (v0 * u2 + v2 * u0).transpose();
 
   Plane plane;
   plane.center = c;

@@ -30,8 +30,8 @@ class PlaneMoments {
  private:
   int n_ = 0;
   Eigen::Vector3d sum_x_ = Eigen::Vector3d::Zero();
-  Vector6d sum_xx_ = Vector6d::Zero();                                     // sum x x^T
-  Vector6d sum_c_ = Vector6d::Zero();                                      // sum C
+  Vector6d sum_xx_ = Vector6d::Zero();                                         // sum x x^T
+  Vector6d sum_c_ = Vector6d::Zero();                                          // sum C
   Eigen::Matrix<double, 3, 6> sum_xc_ = Eigen::Matrix<double, 3, 6>::Zero();   // row a: sum x_a C
   Eigen::Matrix<double, 6, 6> sum_xxc_ = Eigen::Matrix<double, 6, 6>::Zero();  // row ab: x_a x_b C
 };

@@ -1,5 +1,6 @@
 #include "voxel_map_tree.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -10,6 +11,29 @@ namespace {
 // Frees a node's points, capacity included: they were only kept for a split that can no longer
 // happen, and they dominate the map's memory.
 void releasePoints(Node& node) { std::vector<StoredPoint>().swap(node.points); }
+
+// A plane confirmed by a fit over this many points stops keeping its history. Points are only
+// kept to be pushed down if later points make the node non-planar; that mostly happens early
+// (the first points of a corner voxel all came from one face), so a young plane keeps all of
+// them, while an established one keeps only those since its last refit: a split then starts
+// from the latest batch (VoxelMap keeps none). This bounds the memory of a plane node and the
+// cost of copying points as they arrive.
+constexpr int kEstablishedPlanePoints = 50;
+
+// A leaf is refitted when its point count has grown by this fraction since its last fit: every
+// batch while it is young, every few batches once a new batch can barely move its estimate
+// (VoxelMap refits every 5 new points). In a steady map most voxels receive a few points per
+// scan, so this skips most refits.
+constexpr int kRefitGrowthInverse = 16;  // 1/16 = 6 %
+
+// Drops an established plane's points but keeps a small buffer's capacity for the next batch.
+void forgetHistory(Node& node, int established) {
+  if (node.points.capacity() > 2 * static_cast<size_t>(established)) {
+    releasePoints(node);
+  } else {
+    node.points.clear();
+  }
+}
 
 }  // namespace
 
@@ -37,8 +61,8 @@ void VoxelTree::addToNode(int32_t index, const StoredPoint& point, const TreePar
     if (node.moments.count() >= params.min_points) classify(index, params);
     return;
   }
-  // A plane above max_layer keeps its points: a later refit may find it no longer planar (a
-  // second surface entered the voxel), and then they must be pushed down to the children.
+  // A plane above max_layer keeps its recent points: a later refit may find it no longer planar
+  // (a second surface entered the voxel), and then they are pushed down to the children.
   if (node.state == NodeState::kPlane && node.layer < params.max_layer) {
     node.points.push_back(point);
   }
@@ -51,7 +75,8 @@ void VoxelTree::addToNode(int32_t index, const StoredPoint& point, const TreePar
     }
     return;
   }
-  if (!node.refit_pending) {
+  const int count = node.moments.count();
+  if (!node.refit_pending && (count - node.fitted_points) * kRefitGrowthInverse >= count) {
     node.refit_pending = true;
     pending_.push_back(index);
   }
@@ -79,14 +104,21 @@ int32_t VoxelTree::childFor(int32_t index, const Eigen::Vector3f& local) {
 }
 
 void VoxelTree::classify(int32_t index, const TreeParams& params) {
+  planes_stale_ = true;
   Node& node = nodes_[index];
   node.refit_pending = false;
+  node.fitted_points = node.moments.count();
   std::optional<Plane> fit = node.moments.fit(params.planarity_threshold);
   if (fit) {
     node.state = NodeState::kPlane;
     node.plane = *fit;
     node.plane.center += origin_;
-    if (node.layer >= params.max_layer) releasePoints(node);
+    if (node.layer >= params.max_layer) {
+      releasePoints(node);
+    } else {
+      const int established = std::max(kEstablishedPlanePoints, 2 * params.min_points);
+      if (node.moments.count() >= established) forgetHistory(node, established);
+    }
     return;
   }
   if (node.layer < params.max_layer) {
@@ -106,13 +138,16 @@ void VoxelTree::split(int32_t index, const TreeParams& params) {
   for (const StoredPoint& p : points) addToNode(index, p, params);
 }
 
-void VoxelTree::finishBatch(const TreeParams& params) {
+bool VoxelTree::finishBatch(const TreeParams& params) {
   // By index: a refit that splits a node pushes its points down and may queue new children.
   for (size_t i = 0; i < pending_.size(); ++i) {
     const int32_t index = pending_[i];
     if (nodes_[index].refit_pending) classify(index, params);
   }
   pending_.clear();
+  // Without a (re)classification the leaves' planes are as they were.
+  if (!planes_stale_) return false;
+  planes_stale_ = false;
   planes_.clear();
   for (size_t i = 0; i < nodes_.size(); ++i) {
     if (nodes_[i].state != NodeState::kPlane) continue;
@@ -124,9 +159,10 @@ void VoxelTree::finishBatch(const TreeParams& params) {
     m.cross = plane.cov.topRightCorner<3, 3>() * plane.normal;
     m.center_var = plane.normal.dot(plane.cov.bottomRightCorner<3, 3>() * plane.normal);
     m.radius2 = plane.radius * plane.radius;
-    m.node = static_cast<int32_t>(i);
+    m.plane = plane;
     planes_.push_back(m);
   }
+  return true;
 }
 
 }  // namespace stlio::voxel_map_detail

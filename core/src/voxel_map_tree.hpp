@@ -41,24 +41,26 @@ struct Node {
   NodeState state = NodeState::kAccumulating;
   bool frozen = false;         // a leaf that reached max_points: ignores further points
   bool refit_pending = false;  // queued for the refit at the end of the insert batch
+  int fitted_points = 0;       // points in the last fit
   std::array<int32_t, 8> children{-1, -1, -1, -1, -1, -1, -1, -1};  // -1: octant not created
   PlaneMoments moments;
-  std::vector<StoredPoint> points;  // kept only while the node may still have to split
+  std::vector<StoredPoint> points;  // for a possible split (see kEstablishedPlanePoints)
   Plane plane;                      // when state == kPlane; centre in world coordinates
 };
 
 // What match() reads of a plane leaf, contiguous per root voxel: the residual variance
 // J C J^T with J = [(p - c)^T, -n^T] expands to
 //   (p - c)^T C_nn (p - c) - 2 (p - c) . (C_nc n) + n^T C_cc n,
-// so these few numbers replace the 6x6 covariance in the hot loop.
+// so the first few numbers replace the 6x6 covariance in the hot loop. The full plane follows,
+// for the match's result: copying it from here avoids a detour through the octree's nodes.
 struct MatchPlane {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // world
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  Vector6d normal_cov = Vector6d::Zero();          // C_nn, packed
-  Eigen::Vector3d cross = Eigen::Vector3d::Zero();  // C_nc n
-  double center_var = 0;                            // n^T C_cc n
   double radius2 = 0;                               // Plane::radius^2
-  int32_t node = -1;
+  double center_var = 0;                            // n^T C_cc n
+  Vector6d normal_cov = Vector6d::Zero();           // C_nn, packed
+  Eigen::Vector3d cross = Eigen::Vector3d::Zero();  // C_nc n
+  Plane plane;
 };
 
 class VoxelTree {
@@ -68,15 +70,23 @@ class VoxelTree {
 
   // Routes one world point to its leaf. A node reaching min_points is fitted at once (the outcome
   // decides where the next points go); refits of planes and non-planar leaves wait for
-  // finishBatch, so a node is refitted once per batch however many points it received.
+  // finishBatch, so a node is refitted at most once per batch however many points it received,
+  // and only once its point count has grown by kRefitGrowth since its last fit.
   void add(const Eigen::Vector3d& point, const Eigen::Matrix3d& cov, const TreeParams& params);
-  // Runs the queued refits and refreshes the list of plane leaves.
-  void finishBatch(const TreeParams& params);
+  // Runs the queued refits and refreshes the list of plane leaves; true if it was rebuilt (its
+  // storage may have moved).
+  bool finishBatch(const TreeParams& params);
 
   // Plane leaves in node order (deterministic), valid until the next add().
   const std::vector<MatchPlane>& planes() const { return planes_; }
-  const Plane& plane(int32_t node) const { return nodes_[node].plane; }
   size_t nodeCount() const { return nodes_.size(); }
+  // Asks the CPU to start loading the root node, which the next add() will need: a batch visits
+  // thousands of trees once each, each a cache miss per line of its ~1 KB root node otherwise.
+  void prefetch() const {
+    if (nodes_.empty()) return;
+    const char* p = reinterpret_cast<const char*>(nodes_.data());
+    for (size_t offset = 0; offset < sizeof(Node); offset += 64) __builtin_prefetch(p + offset);
+  }
 
  private:
   void addToNode(int32_t index, const StoredPoint& point, const TreeParams& params);
@@ -89,6 +99,7 @@ class VoxelTree {
   std::vector<Node> nodes_;  // nodes_[0] is the root voxel itself; children are appended
   std::vector<int32_t> pending_;
   std::vector<MatchPlane> planes_;
+  bool planes_stale_ = false;  // a node was (re)classified since planes_ was built
 };
 
 }  // namespace stlio::voxel_map_detail

@@ -5,8 +5,10 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "stlio/core/point_noise.hpp"
@@ -47,6 +49,22 @@ std::vector<PointWithCov> streetScan(const Eigen::Vector3d& sensor, int count, s
   return scan;
 }
 
+// The same points in a spinning LiDAR's firing order (azimuth steps of 0.2 deg, each a vertical
+// fan), which voxel downsampling keeps: consecutive points then fall in nearby voxels.
+std::vector<PointWithCov> inScanOrder(std::vector<PointWithCov> scan,
+                                      const Eigen::Vector3d& sensor) {
+  constexpr double kAzimuthStep = 0.2 * 3.14159265358979323846 / 180;
+  const auto order = [&](const PointWithCov& p) {
+    const Eigen::Vector3d d = p.point - sensor;
+    const double azimuth_step = std::floor(std::atan2(d.y(), d.x()) / kAzimuthStep);
+    return std::make_pair(azimuth_step, std::atan2(d.z(), d.head<2>().norm()));
+  };
+  std::stable_sort(scan.begin(), scan.end(), [&](const PointWithCov& a, const PointWithCov& b) {
+    return order(a) < order(b);
+  });
+  return scan;
+}
+
 template <class F>
 double milliseconds(F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -73,30 +91,39 @@ TEST_CASE("voxel map timing: 10k-point scans", "[.bench]") {
     empty_insert.push_back(milliseconds([&] { map.insert(scan); }));
   }
 
-  // Steady state: the map built from 40 scans along 20 m, then further scans inserted and
-  // matched (5 passes over each scan, like 5 filter iterations).
+  // Steady state: the map built from 40 scans along 20 m, then further scans matched (5 passes,
+  // like 5 filter iterations; random order and scan order) and inserted (alternately in either
+  // order).
   VoxelMap map(config);
   double x = 0;
   for (int s = 0; s < 40; ++s, x += 0.5) map.insert(streetScan({x, 0, 1.8}, kPoints, rng));
-  std::vector<double> insert_ms, match_ms;
+  std::vector<double> insert_ms[2], match_ms[2];
   int matched = 0, queried = 0;
-  for (int s = 0; s < 10; ++s, x += 0.5) {
-    const std::vector<PointWithCov> scan = streetScan({x, 0, 1.8}, kPoints, rng);
-    for (int pass = 0; pass < 5; ++pass) {
-      match_ms.push_back(milliseconds([&] {
-        for (const PointWithCov& p : scan) {
-          const std::optional<PlaneMatch> m = map.match(p);
-          matched += m.has_value();
-        }
-      }));
-      queried += kPoints;
+  for (int s = 0; s < 20; ++s, x += 0.5) {
+    const Eigen::Vector3d sensor(x, 0, 1.8);
+    const std::vector<PointWithCov> random_order = streetScan(sensor, kPoints, rng);
+    const std::vector<PointWithCov> scan_order = inScanOrder(random_order, sensor);
+    for (int order = 0; order < 2; ++order) {
+      const std::vector<PointWithCov>& scan = order ? scan_order : random_order;
+      for (int pass = 0; pass < 5; ++pass) {
+        match_ms[order].push_back(milliseconds([&] {
+          for (const PointWithCov& p : scan) {
+            const std::optional<PlaneMatch> m = map.match(p);
+            matched += m.has_value();
+          }
+        }));
+        queried += kPoints;
+      }
     }
-    insert_ms.push_back(milliseconds([&] { map.insert(scan); }));
+    insert_ms[s % 2].push_back(
+        milliseconds([&] { map.insert(s % 2 ? scan_order : random_order); }));
   }
   std::printf(
-      "voxel map, %d points per scan: insert into an empty map %.2f ms, insert into a %zu-voxel "
-      "map %.2f ms, %d matches %.2f ms (median); %zu planes, %.1f %% matched\n",
-      kPoints, median(empty_insert), map.voxelCount(), median(insert_ms), kPoints,
-      median(match_ms), map.planeCount(), 100.0 * matched / queried);
+      "voxel map, %d points per scan (median ms): insert into an empty map %.2f; into a %zu-voxel "
+      "map %.2f (random order) %.2f (scan order); %d matches %.2f (random order) %.2f (scan "
+      "order); %zu planes, %.1f %% matched\n",
+      kPoints, median(empty_insert), map.voxelCount(), median(insert_ms[0]), median(insert_ms[1]),
+      kPoints, median(match_ms[0]), median(match_ms[1]), map.planeCount(),
+      100.0 * matched / queried);
   CHECK(matched > 0.8 * queried);
 }

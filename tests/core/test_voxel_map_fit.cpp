@@ -93,7 +93,8 @@ TEST_CASE("fitPlane recovers a known plane, near the origin and far from it") {
        {Eigen::Vector3d(10, -5, 2), Eigen::Vector3d(1000, -2000, 50)}) {
     std::mt19937 rng(7);
     const std::vector<Eigen::Vector3d> truth = grid(center, normal, 2.0, 1.5, 15);
-    const std::vector<Eigen::Matrix3d> covs(truth.size(), sigma * sigma * Eigen::Matrix3d::Identity());
+    const std::vector<Eigen::Matrix3d> covs(truth.size(),
+                                            sigma * sigma * Eigen::Matrix3d::Identity());
     const std::optional<Plane> plane = fitPlane(noisy(truth, covs, rng), 0.01);
     REQUIRE(plane);
     CHECK(plane->points == 225);
@@ -217,10 +218,10 @@ TEST_CASE("fitPlane rejects non-planar scatter") {
     // A floor and a wall meeting along the y axis: smallest eigenvalue ~0.04 m^2.
     const double a = uniform(rng), b = uniform(rng);
     corner.push_back({i % 2 ? Eigen::Vector3d(a, b, 0) : Eigen::Vector3d(0, b, a), cov});
-    sphere.push_back({0.5 * Eigen::Vector3d(uniform(rng) - 0.5, uniform(rng) - 0.5,
-                                            uniform(rng) - 0.5)
-                                .normalized(),
-                      cov});
+    sphere.push_back(
+        {0.5 * Eigen::Vector3d(uniform(rng) - 0.5, uniform(rng) - 0.5, uniform(rng) - 0.5)
+                   .normalized(),
+         cov});
     // A plane with 20 cm noise: too rough for 0.01 m^2.
     rough.push_back({Eigen::Vector3d(a, b, 0.2 * std::sqrt(3.0) * (2 * uniform(rng) - 1)), cov});
   }
@@ -238,7 +239,8 @@ TEST_CASE("fitPlane: too few, coincident, collinear and non-finite points give n
   std::vector<PointWithCov> same(10, {Eigen::Vector3d(5, -3, 1), cov});
   CHECK_FALSE(fitPlane(same, 0.01));
   std::vector<PointWithCov> line;
-  for (int i = 0; i < 10; ++i) line.push_back({Eigen::Vector3d(1, 2, 3) + i * Eigen::Vector3d(0.1, 0.05, 0), cov});
+  for (int i = 0; i < 10; ++i)
+    line.push_back({Eigen::Vector3d(1, 2, 3) + i * Eigen::Vector3d(0.1, 0.05, 0), cov});
   CHECK_FALSE(fitPlane(line, 0.01));
   std::vector<PointWithCov> square = {{Eigen::Vector3d(0, 0, 1), cov},
                                       {Eigen::Vector3d(1, 0, 1), cov},

@@ -4,5 +4,6 @@ set(STLIO_VOXEL_MAP_TESTS
   test_point_noise.cpp
   test_voxel_map_fit.cpp
   test_voxel_map.cpp
+  test_voxel_map_tree.cpp
   test_voxel_map_bench.cpp
 )

@@ -4,16 +4,35 @@
 // kept point stands for it.
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace stlio {
 
 struct Downsampled {
-  std::vector<uint32_t> kept;       // indices of the kept points in the input
+  std::vector<uint32_t> kept;           // indices of the kept points in the input, first-seen order
   std::vector<int32_t> represented_by;  // per input point: index into `kept`, -1 if skipped
 };
 
-// `mask` (optional, same size as points): only points with mask[i] != 0 take part.
+// Keeps its hash table between calls: every scan reuses the memory of the last.
+class VoxelDownsampler {
+ public:
+  VoxelDownsampler();
+  ~VoxelDownsampler();
+  VoxelDownsampler(VoxelDownsampler&&) noexcept;
+  VoxelDownsampler& operator=(VoxelDownsampler&&) noexcept;
+
+  // `mask` (optional, same size as points): only points with mask[i] != 0 take part; non-finite
+  // points never do.
+  Downsampled run(const std::vector<Eigen::Vector3d>& points, double voxel,
+                  const std::vector<uint8_t>* mask = nullptr);
+
+ private:
+  struct Table;
+  std::unique_ptr<Table> table_;
+};
+
+// One-off convenience.
 Downsampled voxelDownsample(const std::vector<Eigen::Vector3d>& points, double voxel,
                             const std::vector<uint8_t>* mask = nullptr);
 

@@ -12,13 +12,15 @@
 namespace stlio {
 
 struct VoxelMapConfig {
-  double voxel_size = 1.0;         // root voxel edge, m
-  int max_layer = 3;               // octree depth below the root (0 = root only)
-  int min_points_to_fit = 5;       // points a node needs before a plane fit
+  double voxel_size = 1.0;            // root voxel edge, m
+  int max_layer = 3;                  // octree depth below the root (0 = root only)
+  int min_points_to_fit = 5;          // points a node needs before a plane fit
   double planarity_threshold = 0.01;  // smallest eigenvalue (m^2) below which a node is a plane
-  int max_points_per_plane = 1000; // a plane with this many points is frozen (no more refits)
-  size_t max_voxels = 200000;      // LRU cap on root voxels (least recently updated dropped)
-  double sigma_gate = 3.0;         // match gate: |distance| < sigma_gate * residual sigma
+  int max_points_per_plane = 1000;    // a plane with this many points is frozen (no more refits)
+  // Cap on root voxels: at the end of insert() the least recently updated are dropped (a point
+  // routed to a voxel updates it). About 4-5 KB per voxel in a street scene.
+  size_t max_voxels = 200000;
+  double sigma_gate = 3.0;  // match gate: |distance| < sigma_gate * residual sigma
 };
 
 struct PointWithCov {
@@ -28,7 +30,7 @@ struct PointWithCov {
 
 struct Plane {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, largest-magnitude component > 0
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();  // of (normal, center)
   double min_eigenvalue = 0;  // of the point scatter, m^2
   // sqrt of the largest scatter eigenvalue, m: the plane's in-plane extent. match() ignores a
@@ -40,12 +42,14 @@ struct Plane {
 
 struct PlaneMatch {
   Plane plane;
-  double distance = 0;        // signed, n . (p - c), m
-  double sigma = 0;           // std of the residual: plane and point uncertainty, m
+  double distance = 0;  // signed, n . (p - c), m
+  double sigma = 0;     // std of the residual: plane and point uncertainty, m
 };
 
-// Fits a plane to points with covariances; std::nullopt when fewer than 3 points or the scatter
-// is not planar within `planarity_threshold`. Exposed for tests and for reuse.
+// Fits a plane to points with covariances; std::nullopt when fewer than 3 points, when the scatter
+// is not planar within `planarity_threshold`, or when the normal is undetermined (collinear or
+// coincident points). The covariance is VoxelMap's first-order propagation of the points'
+// covariances. Deterministic for a given point order. Exposed for tests and for reuse.
 std::optional<Plane> fitPlane(const std::vector<PointWithCov>& points, double planarity_threshold);
 
 class VoxelMap {
@@ -55,10 +59,17 @@ class VoxelMap {
   VoxelMap(VoxelMap&&) noexcept;
   VoxelMap& operator=(VoxelMap&&) noexcept;
 
-  // Adds world points; new and changed nodes are refitted. Order-deterministic.
+  // Adds world points (non-finite ones are skipped). A node is fitted when it reaches
+  // min_points_to_fit; afterwards a leaf is refitted at the end of a batch once its point count
+  // has grown by 1/16 since its last fit (every batch while young). A plane that stops being
+  // planar splits, pushing down the points it still holds: all of them until a fit has
+  // confirmed it with 50 points (or 2 * min_points_to_fit), then those since its last refit.
+  // Deterministic: the result depends only on the sequence of inputs.
   void insert(const std::vector<PointWithCov>& points);
   // The most probable plane near p (its root voxel, and the neighbour voxel toward p's position
-  // in it when p lies near a face), gated by sigma_gate; std::nullopt when none.
+  // in it when p lies within a quarter voxel of a face), gated by sigma_gate on the residual and
+  // by sigma_gate * radius on the in-plane distance; std::nullopt when none. Allocation-free;
+  // const calls may run concurrently (no insert at the same time).
   std::optional<PlaneMatch> match(const PointWithCov& p) const;
 
   size_t voxelCount() const;
