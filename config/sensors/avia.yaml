@@ -46,5 +46,5 @@ map:
   min_points_to_fit: 5
   planarity_threshold: 0.01
   max_points_per_plane: 1000
-  max_voxels: 200000
+  max_voxels: 50000
   sigma_gate: 3.0

@@ -19,7 +19,7 @@ struct VoxelMapConfig {
   int max_points_per_plane = 1000;    // a plane with this many points is frozen (no more refits)
   // Cap on root voxels: at the end of insert() the least recently updated are dropped (a point
   // routed to a voxel updates it). About 4-5 KB per voxel in a street scene.
-  size_t max_voxels = 200000;
+  size_t max_voxels = 50000;
   double sigma_gate = 3.0;  // match gate: |distance| < sigma_gate * residual sigma
 };
 
