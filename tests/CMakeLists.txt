@@ -22,6 +22,7 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(yaml)
 add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(lio)

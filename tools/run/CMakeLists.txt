@@ -4,7 +4,6 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_library(stlio_run STATIC
-  src/strict_yaml.cpp
   src/extrinsic_parse.cpp
   src/run_config.cpp
   src/config_json.cpp
@@ -23,8 +22,8 @@ add_library(stlio_run STATIC
 target_include_directories(stlio_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(stlio_run
-  PUBLIC stlio_core stlio_io Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json stlio_warnings)
+  PUBLIC stlio_core stlio_io stlio_yaml Eigen3::Eigen  # stlio_yaml: ConfigError is its YamlError
+  PRIVATE nlohmann_json::nlohmann_json stlio_warnings)
 
 add_executable(stlio-run stlio_run_main.cpp)
 target_link_libraries(stlio-run PRIVATE stlio_run CLI11::CLI11 stlio_warnings)

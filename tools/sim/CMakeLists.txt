@@ -18,7 +18,6 @@ add_library(stlio_sim STATIC
   src/sweep.cpp
   src/sweep_format.cpp
   src/scene_generators.cpp
-  src/yaml_reader.cpp
   src/scenario.cpp
   src/simulator.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenario.cpp
@@ -26,7 +25,7 @@ add_library(stlio_sim STATIC
 target_include_directories(stlio_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(stlio_sim PUBLIC stlio_core stlio_io Eigen3::Eigen
-                                PRIVATE yaml-cpp Threads::Threads stlio_warnings)
+                                PRIVATE stlio_yaml Threads::Threads stlio_warnings)
 
 add_executable(stlio-sim stlio_sim_main.cpp)
 target_link_libraries(stlio-sim PRIVATE stlio_sim CLI11::CLI11 stlio_warnings)

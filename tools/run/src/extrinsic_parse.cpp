@@ -4,7 +4,7 @@
 
 namespace stlio::run {
 
-Eigen::Isometry3d readExtrinsic(StrictMap m) {
+Eigen::Isometry3d readExtrinsic(yaml::StrictMap m) {
   constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   const std::vector<double> t = m.numbers("translation", 3);

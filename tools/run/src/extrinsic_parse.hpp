@@ -3,13 +3,14 @@
 // roll/pitch/yaw in degrees or a unit quaternion.
 #include <Eigen/Geometry>
 
-#include "strict_yaml.hpp"
+#include "stlio/run/run_config.hpp"  // ConfigError
+#include "stlio/yaml/strict_map.hpp"
 
 namespace stlio::run {
 
 // translation [x, y, z] m (default 0); rpy_deg [roll, pitch, yaw] with R = Rz(yaw) Ry(pitch)
 // Rx(roll) (the simulator's convention) or quaternion [x, y, z, w]; both is an error, neither is
 // the identity. The section being absent gives the identity.
-Eigen::Isometry3d readExtrinsic(StrictMap m);
+Eigen::Isometry3d readExtrinsic(yaml::StrictMap m);
 
 }  // namespace stlio::run

@@ -8,10 +8,12 @@
 #include <sstream>
 
 #include "extrinsic_parse.hpp"
-#include "strict_yaml.hpp"
+#include "stlio/yaml/strict_map.hpp"
 
 namespace stlio::run {
 namespace {
+
+using yaml::StrictMap;
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 

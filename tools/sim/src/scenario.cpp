@@ -5,10 +5,17 @@
 #include <sstream>
 
 #include "stlio/sim/scene_generators.hpp"
-#include "yaml_reader.hpp"
+#include "stlio/yaml/strict_map.hpp"
 
 namespace stlio::sim {
+
+// An alias, not a subclass: StrictMap throws YamlError itself, and a catch of ScenarioError
+// must see those errors too.
+using ScenarioError = yaml::YamlError;
+
 namespace {
+
+using yaml::StrictMap;
 
 constexpr double kDeg = M_PI / 180.0;
 

@@ -3,19 +3,18 @@
 // a recording (topics, time convention, stamp position, accelerometer unit) and to label its
 // outputs (frame ids). Parsed strictly from a sensor YAML (config/sensors/README.md): unknown
 // keys and bad values are errors naming the key path. YAML stays here, at the edge, not in core.
-#include <stdexcept>
 #include <string>
 
 #include "stlio/core/imu.hpp"
 #include "stlio/core/lio.hpp"
 #include "stlio/io/point_cloud_decode.hpp"
+#include "stlio/yaml/yaml_error.hpp"
 
 namespace stlio::run {
 
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// An alias, not a subclass: the strict YAML reader throws YamlError itself, and every
+// `catch (const ConfigError&)` must still see those errors.
+using ConfigError = yaml::YamlError;
 
 struct InputConfig {
   std::string imu_topic;     // empty: the bag's only sensor_msgs/Imu topic
