@@ -8,7 +8,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/voxel_map_sources.cmake OPTIONAL)
 add_library(stlio_core STATIC
   src/imu.cpp
   src/imu_init.cpp
-  src/strapdown.cpp
   src/so3.cpp
   src/filter_state.cpp
   src/imu_propagation.cpp

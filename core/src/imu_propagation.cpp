@@ -32,7 +32,8 @@ MotionSegment propagate(FilterState& s, const ImuSample& a, const ImuSample& b,
   const auto I = Eigen::Matrix3d::Identity();
   Q.block<3, 3>(err::kRot, err::kRot) = noise.gyro * noise.gyro * dt * I;
   Q.block<3, 3>(err::kVel, err::kVel) = noise.accel * noise.accel * dt * I;
-  Q.block<3, 3>(err::kGyroBias, err::kGyroBias) = noise.gyro_bias_walk * noise.gyro_bias_walk * dt * I;
+  Q.block<3, 3>(err::kGyroBias, err::kGyroBias) =
+      noise.gyro_bias_walk * noise.gyro_bias_walk * dt * I;
   Q.block<3, 3>(err::kAccelBias, err::kAccelBias) =
       noise.accel_bias_walk * noise.accel_bias_walk * dt * I;
   s.cov = F * s.cov * F.transpose() + Q;

@@ -32,9 +32,12 @@ Matrix18d initialCovariance() {
 
 const char* toString(LioState state) {
   switch (state) {
-    case LioState::kInitialising: return "initialising";
-    case LioState::kTracking: return "tracking";
-    case LioState::kDegraded: return "degraded";
+    case LioState::kInitialising:
+      return "initialising";
+    case LioState::kTracking:
+      return "tracking";
+    case LioState::kDegraded:
+      return "degraded";
   }
   return "?";
 }
@@ -160,8 +163,8 @@ struct Lio::Impl {
     result.times.propagate = msSince(t0);
 
     t0 = Clock::now();
-    const std::vector<Eigen::Vector3d> body = undistortToEnd(
-        scan, segments, state.rotation, state.position, config.body_T_lidar);
+    const std::vector<Eigen::Vector3d> body =
+        undistortToEnd(scan, segments, state.rotation, state.position, config.body_T_lidar);
     result.times.undistort = msSince(t0);
 
     t0 = Clock::now();

@@ -22,9 +22,9 @@ std::vector<Eigen::Vector3d> undistortToEnd(const Scan& scan,
         size_t k = 0;
         if (!segments.empty()) {
           const double t0 = scan.start_time + scan.points[range.begin()].time;
-          const auto it = std::upper_bound(
-              segments.begin(), segments.end(), t0,
-              [](double t, const MotionSegment& s) { return t < s.time; });
+          const auto it =
+              std::upper_bound(segments.begin(), segments.end(), t0,
+                               [](double t, const MotionSegment& s) { return t < s.time; });
           k = it == segments.begin() ? 0 : static_cast<size_t>(it - segments.begin()) - 1;
         }
         for (size_t i = range.begin(); i < range.end(); ++i) {

@@ -48,9 +48,7 @@ struct VoxelMap::Impl {
   VoxelMapConfig config;
   voxel_map_detail::TreeParams params;
   double inverse_size;
-  tsl::robin_map<VoxelKey, voxel_map_detail::RootEntry,
-                 VoxelKeyHash>
-      index;
+  tsl::robin_map<VoxelKey, voxel_map_detail::RootEntry, VoxelKeyHash> index;
   // Slots: trees[s], keys[s] and links[s] describe one root voxel; freed slots are listed in
   // free_slots and reused last-freed first.
   std::vector<voxel_map_detail::VoxelTree> trees;

@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 
 #include "stlio/core/imu_init.hpp"
-#include "stlio/core/strapdown.hpp"
 
 using namespace stlio;
 
@@ -44,20 +43,4 @@ TEST_CASE("a moving start falls back and says so") {
   CHECK(init.gyro_bias.norm() == 0);
   CHECK_THAT(init.message, Catch::Contains("not still"));
   CHECK_FALSE(initializeImu({}).ok);
-}
-
-TEST_CASE("strapdown integration: constant turn and free fall") {
-  NavState s;
-  ImuSample a, b;
-  a.angular_velocity = b.angular_velocity = Eigen::Vector3d(0, 0, 0.5);
-  // Reading zero specific force means free fall under gravity.
-  for (int i = 0; i < 100; ++i) {
-    a.time = i * 0.01;
-    b.time = (i + 1) * 0.01;
-    integrate(s, a, b, {}, Eigen::Vector3d(0, 0, -kStandardGravity));
-  }
-  CHECK(s.time == Approx(1.0));
-  CHECK(Eigen::AngleAxisd(s.world_R_body).angle() == Approx(0.5));
-  CHECK(s.position.z() == Approx(-0.5 * kStandardGravity));
-  CHECK(s.velocity.z() == Approx(-kStandardGravity));
 }

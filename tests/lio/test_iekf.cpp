@@ -17,23 +17,26 @@ std::vector<Eigen::Vector3d> roomPoints(uint64_t seed, int per_plane) {
   for (int i = 0; i < per_plane; ++i) {
     const double u = rng.uniform(k++) * 20 - 10, v = rng.uniform(k++) * 20 - 10;
     const double h = rng.uniform(k++) * 4;
-    out.emplace_back(u, v, 0.0);         // floor
-    out.emplace_back(10.0, u, h);        // wall x = 10
-    out.emplace_back(u, 10.0, h);        // wall y = 10
-    out.emplace_back(-10.0, v, h);       // wall x = -10
-    out.emplace_back(u * 0.3, -10.0, h); // part of wall y = -10
+    out.emplace_back(u, v, 0.0);          // floor
+    out.emplace_back(10.0, u, h);         // wall x = 10
+    out.emplace_back(u, 10.0, h);         // wall y = 10
+    out.emplace_back(-10.0, v, h);        // wall x = -10
+    out.emplace_back(u * 0.3, -10.0, h);  // part of wall y = -10
   }
   return out;
 }
 
-Eigen::Matrix3d pointCov(const Eigen::Vector3d& p) { return rangeBearingCovariance(p, 0.02, 0.0017); }
+Eigen::Matrix3d pointCov(const Eigen::Vector3d& p) {
+  return rangeBearingCovariance(p, 0.02, 0.0017);
+}
 }  // namespace
 
 TEST_CASE("one IEKF update recovers a known pose offset") {
   VoxelMapConfig map_config;
   VoxelMap map(map_config);
   std::vector<PointWithCov> map_points;
-  for (const auto& p : roomPoints(1, 4000)) map_points.push_back({p, Eigen::Matrix3d::Identity() * 1e-4});
+  for (const auto& p : roomPoints(1, 4000))
+    map_points.push_back({p, Eigen::Matrix3d::Identity() * 1e-4});
   map.insert(map_points);
   REQUIRE(map.planeCount() > 50);
 
@@ -51,8 +54,9 @@ TEST_CASE("one IEKF update recovers a known pose offset") {
 
   // Prior: off by 0.3 m and 2 degrees, with a covariance that admits it.
   FilterState prior;
-  prior.rotation = truth.linear() * Eigen::AngleAxisd(0.035, Eigen::Vector3d(1, 2, 3).normalized())
-                                        .toRotationMatrix();
+  prior.rotation =
+      truth.linear() *
+      Eigen::AngleAxisd(0.035, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   prior.position = truth.translation() + Eigen::Vector3d(0.2, -0.15, 0.15);
   prior.cov = Matrix18d::Identity() * 1e-2;
   prior.cov.block<3, 3>(err::kPos, err::kPos) *= 10;
@@ -75,7 +79,8 @@ TEST_CASE("one IEKF update recovers a known pose offset") {
 TEST_CASE("a selector keeps points out of the residuals, and too few matches keep the prior") {
   VoxelMap map(VoxelMapConfig{});
   std::vector<PointWithCov> map_points;
-  for (const auto& p : roomPoints(3, 2000)) map_points.push_back({p, Eigen::Matrix3d::Identity() * 1e-4});
+  for (const auto& p : roomPoints(3, 2000))
+    map_points.push_back({p, Eigen::Matrix3d::Identity() * 1e-4});
   map.insert(map_points);
   std::vector<RegistrationPoint> scan;
   for (const auto& w : roomPoints(4, 200)) scan.push_back({w, pointCov(w)});

@@ -69,7 +69,8 @@ TEST_CASE("a simulated street walk stays on the ground truth, reproducibly") {
     est.push_back(p);
   }
   eval::Trajectory gt;
-  for (const auto& g : io::readTum((dir / "gt.tum").string())) gt.push_back({g.time, g.position, g.orientation});
+  for (const auto& g : io::readTum((dir / "gt.tum").string()))
+    gt.push_back({g.time, g.position, g.orientation});
   const eval::TrajectoryMetrics m = eval::evaluateTrajectory(gt, est, {});
   INFO("ATE " << m.ate.rmse << " m over " << m.path_length << " m");
   CHECK(m.matched == 80);

@@ -93,3 +93,20 @@ TEST_CASE("poseAt extrapolates a segment with constant rate and acceleration") {
   CHECK(p.y() == Approx(0.25));
   CHECK(logSo3(R).z() == Approx(0.25));
 }
+
+TEST_CASE("propagation: constant turn and free fall") {
+  FilterState s;
+  s.gravity = Eigen::Vector3d(0, 0, -kStandardGravity);
+  ImuSample a, b;
+  a.angular_velocity = b.angular_velocity = Eigen::Vector3d(0, 0, 0.5);
+  // Reading zero specific force means free fall under gravity.
+  for (int i = 0; i < 100; ++i) {
+    a.time = i * 0.01;
+    b.time = (i + 1) * 0.01;
+    propagate(s, a, b, {}, b.time);
+  }
+  CHECK(s.time == Approx(1.0));
+  CHECK(logSo3(s.rotation).z() == Approx(0.5));
+  CHECK(s.position.z() == Approx(-0.5 * kStandardGravity));
+  CHECK(s.velocity.z() == Approx(-kStandardGravity));
+}

@@ -67,7 +67,8 @@ TEST_CASE("undistortion of a simulated sweep recovers the static geometry") {
   s.gravity = sim::worldGravity();
   std::vector<MotionSegment> segments;
   for (size_t k = 0; k + 1 < imu.size() && imu[k].time < scan.end_time; ++k)
-    if (imu[k + 1].time > s.time) segments.push_back(propagate(s, imu[k], imu[k + 1], {}, scan.end_time));
+    if (imu[k + 1].time > s.time)
+      segments.push_back(propagate(s, imu[k], imu[k + 1], {}, scan.end_time));
   REQUIRE(s.time == Approx(scan.end_time));
 
   const auto body = undistortToEnd(scan, segments, s.rotation, s.position, sc.sensor.body_T_lidar);
@@ -76,8 +77,9 @@ TEST_CASE("undistortion of a simulated sweep recovers the static geometry") {
   for (size_t i = 0; i < body.size(); ++i) {
     worst = std::max(worst, world.staticDistance(end_pose * body[i]));
     // Without undistortion every point would be taken at the end pose.
-    const Eigen::Vector3d raw = sc.sensor.body_T_lidar *
-                                Eigen::Vector3d(scan.points[i].x, scan.points[i].y, scan.points[i].z);
+    const Eigen::Vector3d raw =
+        sc.sensor.body_T_lidar *
+        Eigen::Vector3d(scan.points[i].x, scan.points[i].y, scan.points[i].z);
     worst_raw = std::max(worst_raw, world.staticDistance(end_pose * raw));
   }
   INFO("worst distance to the scene: undistorted " << worst << " m, raw " << worst_raw << " m");

@@ -6,7 +6,7 @@
 
 #include "stlio/core/imu.hpp"
 #include "stlio/core/imu_init.hpp"
-#include "stlio/core/strapdown.hpp"
+#include "stlio/core/imu_propagation.hpp"
 #include "stlio/io/bag.hpp"
 #include "stlio/io/imu_convert.hpp"
 #include "stlio/io/tum.hpp"
@@ -58,23 +58,23 @@ int main(int argc, char** argv) {
     if (!init.stationary)
       std::fprintf(stderr, "stlio-deadreckon: warning: %s\n", init.message.c_str());
 
-    stlio::NavState state;
+    // The filter's own propagation, without measurements: what the estimator does between scans.
+    stlio::FilterState state;
     state.time = samples.front().time;
-    state.world_R_body = init.world_R_body;
-    stlio::ImuBiases biases;
-    biases.gyro = init.gyro_bias;
-    const Eigen::Vector3d gravity(0, 0, -init.accel_scale * stlio::kStandardGravity);
+    state.rotation = init.world_R_body;
+    state.gyro_bias = init.gyro_bias;
+    state.gravity = Eigen::Vector3d(0, 0, -init.accel_scale * stlio::kStandardGravity);
     std::vector<stlio::io::StampedPose> poses;
     auto record = [&] {
       stlio::io::StampedPose p;
       p.time = state.time;
       p.position = state.position;
-      p.orientation = Eigen::Quaterniond(state.world_R_body).normalized();
+      p.orientation = Eigen::Quaterniond(state.rotation).normalized();
       poses.push_back(p);
     };
     record();
     for (size_t k = 0; k + 1 < samples.size(); ++k) {
-      stlio::integrate(state, samples[k], samples[k + 1], biases, gravity);
+      stlio::propagate(state, samples[k], samples[k + 1], stlio::ImuNoise{}, samples[k + 1].time);
       record();
     }
     stlio::io::writeTum(out_path, poses);

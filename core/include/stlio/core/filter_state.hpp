@@ -25,8 +25,8 @@ struct FilterState {
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.80665);
   Matrix18d cov = Matrix18d::Identity();
 
-  FilterState plus(const Vector18d& delta) const;     // this [+] delta (covariance unchanged)
-  Vector18d minus(const FilterState& other) const;    // this [-] other
+  FilterState plus(const Vector18d& delta) const;   // this [+] delta (covariance unchanged)
+  Vector18d minus(const FilterState& other) const;  // this [-] other
 };
 
 }  // namespace stlio

@@ -14,7 +14,7 @@
 namespace stlio {
 
 struct RegistrationPoint {
-  Eigen::Vector3d body = Eigen::Vector3d::Zero();     // undistorted, body frame at scan end
+  Eigen::Vector3d body = Eigen::Vector3d::Zero();      // undistorted, body frame at scan end
   Eigen::Matrix3d body_cov = Eigen::Matrix3d::Zero();  // measurement covariance, body frame
 };
 
@@ -33,10 +33,10 @@ using PointSelector = std::function<void(int iteration, const Eigen::Isometry3d&
 struct IekfResult {
   bool updated = false;  // false: too few matches, the prior is kept
   int iterations = 0;
-  int matched = 0;       // residuals in the last iteration
+  int matched = 0;                 // residuals in the last iteration
   double degeneracy_rotation = 0;  // smallest eigenvalue of the information blocks
   double degeneracy_position = 0;
-  double condition_rotation = 0;   // largest / smallest eigenvalue: rises when degenerate
+  double condition_rotation = 0;  // largest / smallest eigenvalue: rises when degenerate
   double condition_position = 0;
   std::vector<uint8_t> matched_mask;  // per point, matched in the last iteration
 };

@@ -8,9 +8,9 @@
 
 namespace stlio {
 
-struct ImuNoise {  // continuous-time densities
-  double gyro = 1e-3;         // rad/s/sqrt(Hz)
-  double accel = 1e-2;        // m/s^2/sqrt(Hz)
+struct ImuNoise {                 // continuous-time densities
+  double gyro = 1e-3;             // rad/s/sqrt(Hz)
+  double accel = 1e-2;            // m/s^2/sqrt(Hz)
   double gyro_bias_walk = 1e-4;   // rad/s^2/sqrt(Hz)
   double accel_bias_walk = 1e-3;  // m/s^3/sqrt(Hz)
 };

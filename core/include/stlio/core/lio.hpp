@@ -39,7 +39,7 @@ struct LioConfig {
   int max_iterations = 5;
   double convergence_rotation = 1e-4;     // rad: an iterate step below both ends the loop
   double convergence_translation = 1e-3;  // m
-  int min_matches = 20;           // fewer matched points: the scan does not update the state
+  int min_matches = 20;  // fewer matched points: the scan does not update the state
   VoxelMapConfig map;
 };
 
@@ -57,7 +57,7 @@ struct ScanResult {
   bool has_pose = false;        // false while initialising
   LioState state = LioState::kInitialising;
   Eigen::Isometry3d world_T_body = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // world frame
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // world frame
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // body frame, bias-corrected
   // Covariance of (rotation, position), both about the world axes: the rotation error is
   // R_true = Exp(d) R, as nav_msgs/Odometry expects (in its own x y z rx ry rz order).
