@@ -15,6 +15,8 @@ add_library(stlio_core STATIC
   src/voxel_downsample.cpp
   src/iekf_update.cpp
   src/lio.cpp
+  src/temporal_window_map.cpp
+  src/spatio_temporal_normal.cpp
   ${STLIO_VOXEL_MAP_SOURCES}
 )
 target_include_directories(stlio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

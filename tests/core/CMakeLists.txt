@@ -1,4 +1,6 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/voxel_map_tests.cmake OPTIONAL)
 stlio_add_test(test_core
-  SOURCES test_imu_units.cpp test_imu_init.cpp test_filter_pieces.cpp ${STLIO_VOXEL_MAP_TESTS}
+  SOURCES test_imu_units.cpp test_imu_init.cpp test_filter_pieces.cpp
+          test_temporal_window_map.cpp test_spatio_temporal_normal.cpp
+          ${STLIO_VOXEL_MAP_TESTS}
   LIBS stlio_core)

@@ -1,0 +1,44 @@
+#pragma once
+// The spatio-temporal normal of a point: fit a hyperplane to its neighbourhood in (x, y, z, s*t)
+// and take its unit normal n = (a, b, c, d). For a surface moving at v m/s along its normal,
+// |d| = (v/s) / sqrt(1 + (v/s)^2), so a static surface gives d ~ 0 and |d| grows with speed.
+//
+// A neighbourhood that cannot tell motion from a new surface (too few points, too few frames, no
+// time spread: the eigenvector is then pure time and |d| ~ 1) is flagged unreliable instead of
+// dynamic; the caller decides what unreliable points mean for it.
+#include <Eigen/Core>
+#include <vector>
+
+#include "stlio/core/temporal_window_map.hpp"
+
+namespace stlio {
+
+struct SpatioTemporalNormalConfig {
+  double time_scale = 1.0;     // s, metres per second: 1 m of space weighs as 1 s of time
+  double max_distance = 1.0;   // m; neighbours farther from the query (3-D) are ignored
+  int min_neighbours = 10;     // gated neighbours needed, the query itself not counted
+  int min_frames = 3;          // distinct frames among them
+  double min_time_std = 1e-3;  // s; a smaller spread of the times counts as no spread
+};
+
+struct SpatioTemporalNormal {
+  bool reliable = false;
+  double d_abs = 0.0;                                // |n(3)|; 0 when unreliable
+  Eigen::Vector4d normal = Eigen::Vector4d::Zero();  // unit, d >= 0; zero when unreliable
+  int neighbours = 0;                                // gated neighbours used
+  int frames = 0;                                    // distinct frames among them
+};
+
+// Covariance of the gated neighbours plus the query (x, y, z, t) itself, smallest eigenvector.
+// Works in coordinates relative to the query, so absolute (epoch) times lose no precision.
+SpatioTemporalNormal spatioTemporalNormal(const Eigen::Vector3d& query_point, double query_time,
+                                          const std::vector<Neighbour>& neighbours,
+                                          const SpatioTemporalNormalConfig& config = {});
+
+// Dynamic evidence only: a reliable normal whose time component exceeds the threshold (0.1 is
+// about 5.7 deg, about 0.1 m/s at time_scale 1). Unreliable results are never "unstable" here.
+inline bool isUnstable(const SpatioTemporalNormal& n, double threshold = 0.1) {
+  return n.reliable && n.d_abs > threshold;
+}
+
+}  // namespace stlio
