@@ -130,7 +130,8 @@ io::PointCloud2Message labelCloud(const SimulatedSweep& sweep,
     setField(m, i, 0, r.returned ? r.point.x() : nan);
     setField(m, i, 4, r.returned ? r.point.y() : nan);
     setField(m, i, 8, r.returned ? r.point.z() : nan);
-    const uint8_t label = !r.returned ? kGtNoReturn : r.object_id ? kGtDynamic : kGtStatic;
+    // Ground truth in the output codes: moving objects DYNAMIC, non-returns FILTERED.
+    const uint8_t label = !r.returned ? kFiltered : r.object_id ? kDynamic : kStatic;
     setField(m, i, 12, label);
     setField(m, i, 14, r.object_id);
   }

@@ -12,13 +12,11 @@
 
 #include "stlio/core/imu.hpp"
 #include "stlio/core/imu_init.hpp"
+#include "stlio/core/point_label.hpp"
 #include "stlio/core/scan.hpp"
 #include "stlio/core/voxel_map.hpp"
 
 namespace stlio {
-
-// Per-point labels of the output contract (DESIGN.md).
-enum PointLabel : uint8_t { kStatic = 0, kDynamic = 1, kUnreliable = 2, kFiltered = 3 };
 
 struct LioConfig {
   Eigen::Isometry3d body_T_lidar = Eigen::Isometry3d::Identity();  // LiDAR pose in IMU frame

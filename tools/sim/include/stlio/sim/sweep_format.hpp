@@ -3,14 +3,12 @@
 #include <cstdint>
 #include <optional>
 
+#include "stlio/core/point_label.hpp"
 #include "stlio/io/messages.hpp"
 #include "stlio/sim/sensor_model.hpp"
 #include "stlio/sim/sweep.hpp"
 
 namespace stlio::sim {
-
-// Ground-truth label values (DESIGN.md label codes; moving objects are DYNAMIC).
-enum GroundTruthLabel : uint8_t { kGtStatic = 0, kGtDynamic = 1, kGtNoReturn = 3 };
 
 struct SweepMessages {
   std::optional<io::PointCloud2Message> cloud;  // PointCloud2 formats
