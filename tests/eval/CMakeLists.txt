@@ -5,6 +5,7 @@ stlio_add_test(test_eval_metrics
     test_trajectory_metrics.cpp
     test_relative_error.cpp
     test_label_metrics.cpp
+    test_registration_label_metrics.cpp
     test_map_metrics.cpp
   LIBS stlio_eval_metrics)
 

@@ -161,3 +161,39 @@ TEST_CASE("labels through the CLI, and a plot, or a warning without gnuplot") {
   CHECK_THAT(no_gnuplot.err, Catch::Contains("gnuplot not found"));
   CHECK_FALSE(fs::exists(png2));
 }
+
+TEST_CASE("registration-level label figures in the table and the JSON, null when undefined") {
+  const Folders f = makeFolders("cli_registration_level");
+  writeTrajectories(f.sim / "gt.tum", f.run / "trajectory.tum", 0.05);
+  {
+    stlio::io::BagWriter gt((f.sim / "gt_labels.bag").string());
+    stlio::io::BagWriter out((f.run / "outputs.bag").string());
+    const int64_t t = 1700000000LL * 1000000000LL;
+    // GT static: STATIC, DYNAMIC, UNRELIABLE, UNRELIABLE; GT dynamic: UNRELIABLE only.
+    gt.write(
+        "/gt/labels", t,
+        stlio::eval::test::gtLabelCloud(
+            t,
+            {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, {2, 0, 0, 0, 0}, {3, 0, 0, 0, 0}, {4, 0, 0, 1, 2}}));
+    out.write(
+        "/stlio/labels", t,
+        stlio::eval::test::outputLabelCloud(
+            t,
+            {{0, 0, 0, 0, 0}, {1, 0, 0, 1, 0}, {2, 0, 0, 2, 0}, {3, 0, 0, 2, 0}, {4, 0, 0, 2, 0}}));
+  }
+  const auto r = runProgram({program(), f.sim.string(), f.run.string()}, f.root.string());
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("registration-level"));
+  CHECK_THAT(r.out, Catch::Contains("supported recall") && Catch::Contains("n/a"));
+  CHECK_THAT(r.out, Catch::Contains("false exclusion") && Catch::Contains("25.00 %"));
+  const auto j = lastJsonLine(r.out)["labels"];
+  CHECK(j["supported_recall"].is_null());
+  CHECK(j["false_exclusion"].get<double>() == Approx(0.25));
+  CHECK(j["unreliable_share_static"].get<double>() == Approx(0.5));
+  CHECK(j["unreliable_share_dynamic"].get<double>() == Approx(1.0));
+  // The point-wise keys are still there, unchanged.
+  CHECK(j["sa"].get<double>() == Approx(0.75));
+  CHECK(j["da"].get<double>() == Approx(0.0));
+  CHECK(j["unreliable_share"].get<double>() == Approx(0.6));
+}

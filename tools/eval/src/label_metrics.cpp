@@ -87,6 +87,17 @@ LabelMetrics LabelAccumulator::result() const {
   m.ha = harmonicAccuracy(m.sa, m.da);
   m.excluded_share = fraction(m.excluded, m.points);
   m.unreliable_share = fraction(m.unreliable, m.evaluated);
+
+  // Rows static / dynamic, columns STATIC..UNRELIABLE: exactly the evaluated points.
+  const auto& gt_static = m.confusion[0];
+  const auto& gt_dynamic = m.confusion[1];
+  const size_t dyn = static_cast<size_t>(OutputLabel::kDynamic);
+  const size_t unrel = static_cast<size_t>(OutputLabel::kUnreliable);
+  const size_t stat = static_cast<size_t>(OutputLabel::kStatic);
+  m.supported_recall = fraction(gt_dynamic[dyn], gt_dynamic[stat] + gt_dynamic[dyn]);
+  m.false_exclusion = fraction(gt_static[dyn], m.gt_static);
+  m.unreliable_share_static = fraction(gt_static[unrel], m.gt_static);
+  m.unreliable_share_dynamic = fraction(gt_dynamic[unrel], m.gt_dynamic);
   return m;
 }
 

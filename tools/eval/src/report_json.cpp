@@ -76,6 +76,10 @@ json labelsJson(const LabelFileMetrics& f) {
   j["da"] = m.da;
   j["ha"] = m.ha;
   j["xyz_mismatch_points"] = f.xyz_mismatch_points;
+  j["supported_recall"] = m.supported_recall;
+  j["false_exclusion"] = m.false_exclusion;
+  j["unreliable_share_static"] = m.unreliable_share_static;
+  j["unreliable_share_dynamic"] = m.unreliable_share_dynamic;
   const char* rows[kGtClassCount] = {"gt_static", "gt_dynamic", "gt_filtered"};
   json confusion;
   for (int r = 0; r < kGtClassCount; ++r) {

@@ -52,6 +52,23 @@ void printTrajectory(std::ostream& out, const TrajectoryMetrics& m) {
   }
 }
 
+// What the registration sees: DYNAMIC points are left out of the ICP, UNRELIABLE ones have no
+// temporal support to decide on.
+void printRegistrationLevel(std::ostream& out, const LabelMetrics& m) {
+  const auto& st = m.confusion[0];
+  const auto& dy = m.confusion[1];
+  out << "  registration-level\n";
+  out << fmt::format("  {:<23}{:>9}  GT-dynamic DYNAMIC among those STATIC or DYNAMIC ({} / {})\n",
+                     "  supported recall", percent(m.supported_recall), dy[1], dy[0] + dy[1]);
+  out << fmt::format("  {:<23}{:>9}  GT-static labelled DYNAMIC, dropped from the ICP ({} / {})\n",
+                     "  false exclusion", percent(m.false_exclusion), st[1], m.gt_static);
+  out << fmt::format("  {:<23}{:>9}  GT-static labelled UNRELIABLE ({} / {})\n",
+                     "  unreliable static", percent(m.unreliable_share_static), st[2], m.gt_static);
+  out << fmt::format("  {:<23}{:>9}  GT-dynamic labelled UNRELIABLE ({} / {})\n",
+                     "  unreliable dynamic", percent(m.unreliable_share_dynamic), dy[2],
+                     m.gt_dynamic);
+}
+
 void printLabels(std::ostream& out, const LabelFileMetrics& f) {
   const LabelMetrics& m = f.labels;
   out << fmt::format("  {:<17}matched {} (gt {}, output {}; gt only {}, output only {})\n", "scans",
@@ -70,6 +87,7 @@ void printLabels(std::ostream& out, const LabelFileMetrics& f) {
     const auto& c = m.confusion[static_cast<size_t>(r)];
     out << fmt::format("  {:<17}{:>12}{:>12}{:>12}{:>12}\n", rows[r], c[0], c[1], c[2], c[3]);
   }
+  printRegistrationLevel(out, m);
   for (const auto& [id, o] : m.objects) {
     out << fmt::format("  {:<17}DA {} ({} / {})\n", fmt::format("object {}", id),
                        percent(fraction(o.caught, o.points)), o.caught, o.points);

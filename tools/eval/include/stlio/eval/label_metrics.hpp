@@ -5,6 +5,10 @@
 //   HA = 2 SA DA / (SA + DA)
 // over the points that neither side marks FILTERED; those are excluded and their share reported.
 // UNRELIABLE counts as "not dynamic": kept for SA, missed for DA.
+// Registration-level figures (what the IEKF's point exclusion sees), over the same points:
+//   supported_recall  = GT-dynamic labelled DYNAMIC / GT-dynamic labelled STATIC or DYNAMIC
+//   false_exclusion   = GT-static labelled DYNAMIC / GT-static
+//   unreliable_share_static / _dynamic = GT-static / GT-dynamic points labelled UNRELIABLE
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -48,6 +52,12 @@ struct LabelMetrics {
   double ha = 0.0;
   double excluded_share = 0.0;
   double unreliable_share = 0.0;  // of the evaluated points
+
+  // Registration level, from the confusion matrix; NaN when the denominator is empty.
+  double supported_recall = 0.0;  // dynamic caught among dynamic points with temporal support
+  double false_exclusion = 0.0;   // static points the registration would drop as DYNAMIC
+  double unreliable_share_static = 0.0;
+  double unreliable_share_dynamic = 0.0;
 };
 
 class LabelAccumulator {
