@@ -17,6 +17,8 @@ add_library(stlio_core STATIC
   src/lio.cpp
   src/temporal_window_map.cpp
   src/spatio_temporal_normal.cpp
+  src/stability_classifier.cpp
+  src/temporal_moment_grid.cpp
   ${STLIO_VOXEL_MAP_SOURCES}
 )
 target_include_directories(stlio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

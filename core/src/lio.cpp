@@ -30,6 +30,32 @@ Matrix18d initialCovariance() {
 
 }  // namespace
 
+const char* toString(DynamicMode mode) {
+  switch (mode) {
+    case DynamicMode::kOff:
+      return "off";
+    case DynamicMode::kSequential:
+      return "sequential";
+    case DynamicMode::kJoint:
+      return "joint";
+  }
+  return "?";
+}
+
+const char* toString(Neighbourhood n) { return n == Neighbourhood::kCells ? "cells" : "nearest"; }
+
+uint8_t labelOf(Stability s) {
+  switch (s) {
+    case Stability::kStable:
+      return kStatic;
+    case Stability::kUnstable:
+      return kDynamic;
+    case Stability::kUnreliable:
+      return kUnreliable;
+  }
+  return kUnreliable;
+}
+
 const char* toString(LioState state) {
   switch (state) {
     case LioState::kInitialising:
@@ -46,6 +72,10 @@ struct Lio::Impl {
   LioConfig config;
   ImuNoise noise;
   VoxelMap map;
+  // M_t, as points (nearest) or as per-cell moments (cells): only the configured one is fed.
+  TemporalWindowMap window;
+  TemporalMomentGrid grid;
+  StabilityClassifier classifier;
   VoxelDownsampler downsampler;
   FilterState state;
   bool initialised = false;
@@ -53,7 +83,12 @@ struct Lio::Impl {
   std::deque<Scan> scans;
   uint64_t ignored_imu = 0;
 
-  explicit Impl(const LioConfig& c) : config(c), map(c.map) {
+  explicit Impl(const LioConfig& c)
+      : config(c),
+        map(c.map),
+        window(c.dynamic.window),
+        grid(TemporalMomentGridConfig{c.dynamic.window.window_seconds, c.dynamic.grid_cell}),
+        classifier(c.dynamic.stability) {
     noise.gyro = c.gyro_noise;
     noise.accel = c.accel_noise;
     noise.gyro_bias_walk = c.gyro_bias_walk;
@@ -174,15 +209,58 @@ struct Lio::Impl {
     result.downsampled_points = static_cast<int>(reg.size());
     result.times.downsample = msSince(t0);
 
+    const DynamicConfig& dyn = config.dynamic;
+    const bool dynamic = dyn.mode != DynamicMode::kOff;
+    double stability_ms = 0;
+    std::vector<double> point_times;
+    if (dynamic) {
+      t0 = Clock::now();
+      window.expire(scan.end_time);
+      grid.expire(scan.end_time);
+      std::vector<Eigen::Vector3d> reg_body(reg.size());
+      point_times.resize(reg.size());
+      for (size_t k = 0; k < reg.size(); ++k) {
+        reg_body[k] = reg[k].body;
+        point_times[k] = scan.start_time + scan.points[ds.kept[k]].time;
+      }
+      classifier.reset(reg_body, point_times);
+      stability_ms += msSince(t0);
+    }
+    const auto classifyAt = [&](const Eigen::Isometry3d& pose) {
+      const auto t = Clock::now();
+      if (dyn.neighbourhood == Neighbourhood::kCells)
+        classifier.classify(grid, pose);
+      else
+        classifier.classify(window, pose);
+      stability_ms += msSince(t);
+    };
+    // Which points give residuals: all in mode off; else the stable ones (and the unreliable
+    // ones if so configured), re-classified per iteration as the mode says.
+    PointSelector selector;
+    if (dynamic) {
+      selector = [&](int it, const Eigen::Isometry3d& pose, std::vector<uint8_t>& use) {
+        const bool joint = dyn.mode == DynamicMode::kJoint;
+        if (it == 0 || (joint && (dyn.classify_iterations <= 0 || it < dyn.classify_iterations)))
+          classifyAt(pose);
+        const std::vector<Stability>& st = classifier.stability();
+        for (size_t i = 0; i < st.size(); ++i)
+          use[i] = st[i] == Stability::kStable ||
+                   (st[i] == Stability::kUnreliable && dyn.register_unreliable);
+      };
+    }
+
     t0 = Clock::now();
+    const double stability_before_registration = stability_ms;
     result.state = LioState::kTracking;
+    bool registered = false;
     if (!first && map.voxelCount() > 0) {
       IekfOptions options;
       options.max_iterations = config.max_iterations;
       options.convergence_rotation = config.convergence_rotation;
       options.convergence_translation = config.convergence_translation;
       options.min_matches = config.min_matches;
-      const IekfResult r = iekfUpdate(state, reg, map, options);
+      const IekfResult r = iekfUpdate(state, reg, map, options, selector);
+      registered = true;
       result.iterations = r.iterations;
       result.matched_points = r.matched;
       result.degeneracy_rotation = r.degeneracy_rotation;
@@ -195,17 +273,51 @@ struct Lio::Impl {
                          std::to_string(config.min_matches) + "): IMU-only pose";
       }
     }
-    result.times.registration = msSince(t0);
+    result.times.registration = msSince(t0) - (stability_ms - stability_before_registration);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = state.rotation;
+    pose.translation() = state.position;
+    // The labels and the map use the classification at the final pose (joint), or the one the
+    // registration used (sequential); without a registration, the pose is the prior.
+    if (dynamic && (!registered || dyn.mode == DynamicMode::kJoint)) classifyAt(pose);
+    result.times.stability = stability_ms;
+    if (dynamic) result.stability = classifier.counts();
 
     t0 = Clock::now();
-    map.insert(worldPoints(reg));
+    const std::vector<PointWithCov> world = worldPoints(reg);
+    if (!dynamic) {
+      map.insert(world);
+    } else {
+      const std::vector<Stability>& st = classifier.stability();
+      std::vector<PointWithCov> keep;
+      keep.reserve(world.size());
+      for (size_t i = 0; i < world.size(); ++i)
+        if (st[i] == Stability::kStable || (st[i] == Stability::kUnreliable && dyn.map_unreliable))
+          keep.push_back(world[i]);
+      map.insert(keep);
+      // M_t takes the whole scan, moving points included: they are what motion is seen by.
+      std::vector<Eigen::Vector3d> world_points(world.size());
+      for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
+      if (dyn.neighbourhood == Neighbourhood::kCells)
+        grid.insertFrame(scan.end_time, world_points, point_times);
+      else
+        window.insertFrame(scan.end_time, world_points, point_times);
+    }
     result.times.map_update = msSince(t0);
 
-    for (size_t i = 0; i < scan.points.size(); ++i)
-      if (in_range[i]) result.labels[scan.points[i].index] = kStatic;
+    if (!dynamic) {
+      for (size_t i = 0; i < scan.points.size(); ++i)
+        if (in_range[i]) result.labels[scan.points[i].index] = kStatic;
+    } else {
+      const std::vector<Stability>& st = classifier.stability();
+      for (size_t i = 0; i < scan.points.size(); ++i) {
+        const int32_t rep = ds.represented_by[i];
+        if (in_range[i] && rep >= 0)
+          result.labels[scan.points[i].index] = labelOf(st[static_cast<size_t>(rep)]);
+      }
+    }
     result.has_pose = true;
-    result.world_T_body.linear() = state.rotation;
-    result.world_T_body.translation() = state.position;
+    result.world_T_body = pose;
     result.velocity = state.velocity;
     if (!segments.empty()) result.angular_velocity = segments.back().angular_velocity;
     // The filter's rotation error is about body axes; consumers (ROS) expect world axes.

@@ -5,45 +5,50 @@
 
 namespace stlio {
 
-SpatioTemporalNormal spatioTemporalNormal(const Eigen::Vector3d& query_point, double query_time,
-                                          const std::vector<Neighbour>& neighbours,
-                                          const SpatioTemporalNormalConfig& config) {
-  SpatioTemporalNormal result;
+NeighbourhoodMoments gatherMoments(const Eigen::Vector3d& origin, double query_time,
+                                   const std::vector<Neighbour>& neighbours,
+                                   const SpatioTemporalNormalConfig& config) {
+  NeighbourhoodMoments m;
+  m.origin = origin;
+  m.query_time = query_time;
   const double gate2 = config.max_distance * config.max_distance;
   const auto gated = [&](const Neighbour& nb) {
-    return (nb.point - query_point).squaredNorm() <= gate2 && std::isfinite(nb.time);
+    return (nb.point - origin).squaredNorm() <= gate2 && std::isfinite(nb.time);
   };
-
-  // First pass: count, distinct frames and the mean, relative to the query (which is the
-  // origin, so it adds nothing to the sum but one to the count).
-  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
   for (size_t i = 0; i < neighbours.size(); ++i) {
     const Neighbour& nb = neighbours[i];
     if (!gated(nb)) continue;
-    ++result.neighbours;
+    ++m.neighbours;
     // Quadratic, but neighbourhoods are tens of points and this needs no allocation.
     bool seen = false;
     for (size_t j = 0; j < i && !seen; ++j)
       seen = neighbours[j].frame_id == nb.frame_id && gated(neighbours[j]);
-    if (!seen) ++result.frames;
-    sum.head<3>() += nb.point - query_point;
-    sum(3) += config.time_scale * (nb.time - query_time);
-  }
-  if (result.neighbours < config.min_neighbours || result.frames < config.min_frames) return result;
-  const double count = result.neighbours + 1.0;
-  const Eigen::Vector4d mean = sum / count;
-
-  // Second pass: the covariance about the mean (two passes keep small spreads accurate).
-  Eigen::Matrix4d cov = mean * mean.transpose();  // the query's own term: (0 - mean)(0 - mean)^T
-  for (const Neighbour& nb : neighbours) {
-    if (!gated(nb)) continue;
+    if (!seen) ++m.frames;
     Eigen::Vector4d v;
-    v.head<3>() = nb.point - query_point;
+    v.head<3>() = nb.point - origin;
     v(3) = config.time_scale * (nb.time - query_time);
-    v -= mean;
-    cov += v * v.transpose();
+    m.sum += v;
+    m.sum_outer.noalias() += v * v.transpose();
   }
-  cov /= count;
+  return m;
+}
+
+SpatioTemporalNormal normalWithQuery(const NeighbourhoodMoments& m,
+                                     const Eigen::Vector3d& query_point,
+                                     const SpatioTemporalNormalConfig& config) {
+  SpatioTemporalNormal result;
+  result.neighbours = m.neighbours;
+  result.frames = m.frames;
+  if (m.neighbours < config.min_neighbours || m.frames < config.min_frames) return result;
+
+  // Raw moments about the origin are exact enough here: the origin lies within the gate (1 m,
+  // a window of seconds), so nothing cancels at the scale of the noise.
+  Eigen::Vector4d q;
+  q.head<3>() = query_point - m.origin;
+  q(3) = 0.0;  // the query's own time is the time origin
+  const double count = m.neighbours + 1.0;
+  const Eigen::Vector4d mean = (m.sum + q) / count;
+  Eigen::Matrix4d cov = (m.sum_outer + q * q.transpose()) / count - mean * mean.transpose();
   const double min_std = config.time_scale * config.min_time_std;
   if (!(cov(3, 3) > min_std * min_std)) return result;
 
@@ -55,6 +60,13 @@ SpatioTemporalNormal spatioTemporalNormal(const Eigen::Vector3d& query_point, do
   result.d_abs = std::abs(n(3));
   result.reliable = true;
   return result;
+}
+
+SpatioTemporalNormal spatioTemporalNormal(const Eigen::Vector3d& query_point, double query_time,
+                                          const std::vector<Neighbour>& neighbours,
+                                          const SpatioTemporalNormalConfig& config) {
+  return normalWithQuery(gatherMoments(query_point, query_time, neighbours, config), query_point,
+                         config);
 }
 
 }  // namespace stlio

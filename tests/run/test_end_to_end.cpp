@@ -2,7 +2,7 @@
 // input scan has its labels message with the input's stamp, points and exact coordinates, and
 // two runs give byte-identical trajectory.tum and outputs.bag.
 #include <catch2/catch.hpp>
-
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -59,7 +59,10 @@ void checkFolder(const std::string& input_bag, const fs::path& out, const run::R
                  !sameBits(y.asFloat(p), in.xyz[3 * i + 1]) ||
                  !sameBits(z.asFloat(p), in.xyz[3 * i + 2]);
       const int64_t v = label.asInt64(p);
-      bad_label += v != kStatic && v != kFiltered;  // the estimator labels no more than these yet
+      // Every label within the contract; a point without coordinates can only be FILTERED.
+      const bool finite = std::isfinite(in.xyz[3 * i]) && std::isfinite(in.xyz[3 * i + 1]) &&
+                          std::isfinite(in.xyz[3 * i + 2]);
+      bad_label += v < kStatic || v > kFiltered || (!finite && v != kFiltered);
     }
   }
   CHECK(bad_xyz == 0);

@@ -14,7 +14,8 @@ constexpr int kUsage = 2;
 
 const char* const kDescription =
     "stlio-run: LiDAR-inertial odometry of a ROS 1 bag, offline.\n"
-    "  stlio-run BAG --config FILE --out DIR [--imu-topic T] [--points-topic T] [--quiet]\n"
+    "  stlio-run BAG --config FILE --out DIR [--imu-topic T] [--points-topic T]\n"
+    "            [--dynamic-mode off|sequential|joint] [--quiet]\n"
     "Reads the IMU and point-cloud topics in bag time order, runs the estimator as it would run\n"
     "live, and writes DIR (created if missing):\n"
     "  trajectory.tum  one line per scan with a pose: t x y z qx qy qz qw, body (IMU) pose in\n"
@@ -50,6 +51,10 @@ int main(int argc, char** argv) {
   app.add_option("--points-topic", options.points_topic,
                  "point-cloud topic (sensor_msgs/PointCloud2, livox_ros_driver(2)/CustomMsg); "
                  "overrides input.points_topic");
+  app.add_option("--dynamic-mode", options.dynamic_mode,
+                 "off, sequential or joint: how moving objects are kept out of the registration; "
+                 "overrides dynamic.mode")
+      ->check(CLI::IsMember({"off", "sequential", "joint"}));
   app.add_flag("--quiet,-q", quiet,
                "no progress bar, no notes and no closing line; warnings and errors still go to "
                "stderr (the bar is drawn only when stderr is a terminal)");

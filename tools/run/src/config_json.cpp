@@ -46,6 +46,26 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
               {"max_points_per_plane", l.map.max_points_per_plane},
               {"max_voxels", l.map.max_voxels},
               {"sigma_gate", l.map.sigma_gate}};
+  const DynamicConfig& d = l.dynamic;
+  const StabilityConfig& s = d.stability;
+  j["dynamic"] = {{"mode", toString(d.mode)},
+                  {"classify_iterations", d.classify_iterations},
+                  {"neighbourhood", toString(d.neighbourhood)},
+                  {"grid_cell", d.grid_cell},
+                  {"register_unreliable", d.register_unreliable},
+                  {"map_unreliable", d.map_unreliable},
+                  {"window_seconds", d.window.window_seconds},
+                  {"window_max_points", d.window.max_points},
+                  {"threshold", s.threshold},
+                  {"neighbours", s.neighbours},
+                  {"search_radius", s.search_radius},
+                  {"max_distance", s.normal.max_distance},
+                  {"refetch_distance", s.refetch_distance},
+                  {"reuse_distance", s.reuse_distance},
+                  {"time_scale", s.normal.time_scale},
+                  {"min_neighbours", s.normal.min_neighbours},
+                  {"min_frames", s.normal.min_frames},
+                  {"min_time_std", s.normal.min_time_std}};
   return j;
 }
 

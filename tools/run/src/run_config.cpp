@@ -115,7 +115,53 @@ void readMap(StrictMap m, VoxelMapConfig& c) {
   m.finish();
 }
 
+void readDynamic(StrictMap m, DynamicConfig& c) {
+  c.mode = parseDynamicMode(m.text("mode", toString(c.mode)), m.where("mode"));
+  c.classify_iterations = m.integer("classify_iterations", c.classify_iterations, 0, 100);
+  c.register_unreliable = m.get<bool>("register_unreliable", c.register_unreliable);
+  c.map_unreliable = m.get<bool>("map_unreliable", c.map_unreliable);
+  const std::string nb = m.text("neighbourhood", toString(c.neighbourhood));
+  if (nb == "cells") {
+    c.neighbourhood = Neighbourhood::kCells;
+  } else if (nb == "nearest") {
+    c.neighbourhood = Neighbourhood::kNearest;
+  } else {
+    throw ConfigError(m.where("neighbourhood") + ": '" + nb + "' is not cells or nearest");
+  }
+  c.grid_cell = m.positive("grid_cell", c.grid_cell);
+  c.window.window_seconds = m.positive("window_seconds", c.window.window_seconds);
+  c.window.max_points = static_cast<size_t>(
+      m.integer("window_max_points", static_cast<int>(c.window.max_points), 1000, 100000000));
+  StabilityConfig& s = c.stability;
+  s.threshold = m.positive("threshold", s.threshold);
+  if (!(s.threshold < 1.0))
+    throw ConfigError(m.where("threshold") +
+                      ": |d| is at most 1, so the threshold must be below 1");
+  s.neighbours = m.integer("neighbours", s.neighbours, 3, 1000);
+  s.search_radius = m.positive("search_radius", s.search_radius);
+  s.normal.max_distance = m.positive("max_distance", s.normal.max_distance);
+  s.refetch_distance = m.nonNegative("refetch_distance", s.refetch_distance);
+  s.reuse_distance = m.nonNegative("reuse_distance", s.reuse_distance);
+  s.normal.time_scale = m.positive("time_scale", s.normal.time_scale);
+  s.normal.min_neighbours = m.integer("min_neighbours", s.normal.min_neighbours, 3, 1000);
+  s.normal.min_frames = m.integer("min_frames", s.normal.min_frames, 1, 1000);
+  s.normal.min_time_std = m.positive("min_time_std", s.normal.min_time_std);
+  if (s.normal.min_neighbours > s.neighbours)
+    throw ConfigError(m.where("min_neighbours") + ": must not exceed neighbours (" +
+                      std::to_string(s.normal.min_neighbours) + " > " +
+                      std::to_string(s.neighbours) + ")");
+  // The window's hash grid is sized for the first, cheap search.
+  c.window.cell_size = std::min(s.search_radius, s.normal.max_distance);
+  m.finish();
+}
+
 }  // namespace
+
+DynamicMode parseDynamicMode(const std::string& text, const std::string& where) {
+  for (DynamicMode d : {DynamicMode::kOff, DynamicMode::kSequential, DynamicMode::kJoint})
+    if (text == toString(d)) return d;
+  throw ConfigError(where + ": '" + text + "' is not off, sequential or joint");
+}
 
 const char* accelUnitName(AccelUnit unit) {
   return unit == AccelUnit::kStandardGravity ? "g" : "m/s^2";
@@ -142,6 +188,7 @@ RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin
     readImuInit(top.child("imu_init"), config.lio.init);
     readRegistration(top.child("registration"), config.lio);
     readMap(top.child("map"), config.lio.map);
+    readDynamic(top.child("dynamic"), config.lio.dynamic);
     top.finish();
   } catch (const ConfigError& e) {
     throw ConfigError(origin + ": " + e.what());

@@ -35,6 +35,7 @@ void StageSamples::add(const StageTimes& t) {
   propagate.push_back(t.propagate);
   undistort.push_back(t.undistort);
   downsample.push_back(t.downsample);
+  stability.push_back(t.stability);
   registration.push_back(t.registration);
   map_update.push_back(t.map_update);
   total.push_back(t.total());
@@ -78,6 +79,7 @@ std::string summaryJson(const RunSummary& s) {
                            {"propagate", statsJson(s.stages.propagate)},
                            {"undistort", statsJson(s.stages.undistort)},
                            {"downsample", statsJson(s.stages.downsample)},
+                           {"stability", statsJson(s.stages.stability)},
                            {"registration", statsJson(s.stages.registration)},
                            {"map_update", statsJson(s.stages.map_update)}};
   j["timing"] = timing;

@@ -160,6 +160,8 @@ RunSummary runBag(const RunOptions& options) {
   summary.bag = options.bag;
   summary.config_path = options.config_path;
   summary.config = loadRunConfig(options.config_path);
+  if (!options.dynamic_mode.empty())
+    summary.config.lio.dynamic.mode = parseDynamicMode(options.dynamic_mode, "--dynamic-mode");
 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(options.bag, ec))

@@ -14,9 +14,43 @@
 #include "stlio/core/imu_init.hpp"
 #include "stlio/core/point_label.hpp"
 #include "stlio/core/scan.hpp"
+#include "stlio/core/stability_classifier.hpp"
+#include "stlio/core/temporal_window_map.hpp"
 #include "stlio/core/voxel_map.hpp"
 
 namespace stlio {
+
+// How moving objects are kept out of the registration (the paper's ablation):
+//   off        every point gives residuals and enters the map (a static-world LIO);
+//   sequential stability is classified once with the propagated prior pose, then registration;
+//   joint      stability is re-classified with each pose iterate inside the IEKF loop (the paper).
+enum class DynamicMode { kOff, kSequential, kJoint };
+const char* toString(DynamicMode mode);
+
+// Where a point's spatio-temporal neighbourhood comes from:
+//   cells    the window points in the 2 x 2 x 2 grid cells around it, from per-cell moments
+//            (constant cost per point: the default);
+//   nearest  its k nearest window points within a distance gate (the paper's kNN).
+enum class Neighbourhood { kCells, kNearest };
+const char* toString(Neighbourhood n);
+
+struct DynamicConfig {
+  DynamicMode mode = DynamicMode::kJoint;
+  // joint: classify in the first N iterations, then keep the last answer; 0 = every iteration.
+  int classify_iterations = 0;
+  // UNRELIABLE points (too little history to tell) give residuals: they are mostly static
+  // surfaces seen for the first time or again after a while, and dropping them would starve the
+  // registration whenever the view changes.
+  bool register_unreliable = true;
+  // UNRELIABLE points enter the long-term map M_v: new surfaces have to, or it never grows.
+  bool map_unreliable = true;
+  Neighbourhood neighbourhood = Neighbourhood::kCells;
+  // M_t: the last window_seconds of downsampled scans (window.window_seconds is used by both
+  // neighbourhoods; the rest of `window` by nearest, grid_cell by cells).
+  TemporalWindowMapConfig window;
+  double grid_cell = 0.5;  // m: the neighbourhood is a cube of twice this edge
+  StabilityConfig stability;
+};
 
 struct LioConfig {
   Eigen::Isometry3d body_T_lidar = Eigen::Isometry3d::Identity();  // LiDAR pose in IMU frame
@@ -39,14 +73,20 @@ struct LioConfig {
   double convergence_translation = 1e-3;  // m
   int min_matches = 20;  // fewer matched points: the scan does not update the state
   VoxelMapConfig map;
+  DynamicConfig dynamic;
 };
 
 enum class LioState { kInitialising, kTracking, kDegraded };
 const char* toString(LioState state);
 
 struct StageTimes {  // wall-clock ms per stage of one scan
-  double propagate = 0, undistort = 0, downsample = 0, registration = 0, map_update = 0;
-  double total() const { return propagate + undistort + downsample + registration + map_update; }
+  double propagate = 0, undistort = 0, downsample = 0;
+  double stability = 0;     // spatio-temporal classification, every iteration summed
+  double registration = 0;  // IEKF without the classification
+  double map_update = 0;    // M_v and M_t
+  double total() const {
+    return propagate + undistort + downsample + stability + registration + map_update;
+  }
 };
 
 struct ScanResult {
@@ -60,7 +100,10 @@ struct ScanResult {
   // Covariance of (rotation, position), both about the world axes: the rotation error is
   // R_true = Exp(d) R, as nav_msgs/Odometry expects (in its own x y z rx ry rz order).
   Eigen::Matrix<double, 6, 6> pose_cov = Eigen::Matrix<double, 6, 6>::Identity();
-  std::vector<uint8_t> labels;  // one per input point (Scan::input_point_count), input order
+  // One per input point (Scan::input_point_count), input order: FILTERED outside the range
+  // limits, else the registration-level stability of the point's downsampling voxel (STATIC,
+  // DYNAMIC = unstable, UNRELIABLE; all STATIC in mode off).
+  std::vector<uint8_t> labels;
   // Degeneracy: smallest eigenvalue of the rotation / position blocks of the update's
   // information matrix (H^T R^-1 H); small = weakly constrained directions.
   double degeneracy_rotation = 0, degeneracy_position = 0;
@@ -70,6 +113,7 @@ struct ScanResult {
   int iterations = 0;
   int downsampled_points = 0;
   int matched_points = 0;
+  StabilityCounts stability;  // of the downsampled points, as labelled
   StageTimes times;
   std::string message;  // why a scan was not used, initialisation fallback, ...
 };

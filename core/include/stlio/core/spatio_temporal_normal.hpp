@@ -35,6 +35,28 @@ SpatioTemporalNormal spatioTemporalNormal(const Eigen::Vector3d& query_point, do
                                           const std::vector<Neighbour>& neighbours,
                                           const SpatioTemporalNormalConfig& config = {});
 
+// The same fit split in two, so a neighbourhood gathered once serves a query that moves (the
+// pose iterate changes inside the IEKF loop while the window's points stay put): the gated
+// neighbours' raw moments about an origin, then the query added as a rank-one term. The gate is
+// applied about the origin; the query's time is fixed at gathering (it is the point's own time).
+struct NeighbourhoodMoments {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // world (m): where the gate was centred
+  double query_time = 0.0;                           // absolute (s)
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();     // of (p - origin, s * (t - query_time))
+  Eigen::Matrix4d sum_outer = Eigen::Matrix4d::Zero();
+  int neighbours = 0;  // gated, the query not counted
+  int frames = 0;      // distinct frames among them
+};
+
+NeighbourhoodMoments gatherMoments(const Eigen::Vector3d& origin, double query_time,
+                                   const std::vector<Neighbour>& neighbours,
+                                   const SpatioTemporalNormalConfig& config = {});
+
+// The normal of the gathered neighbourhood plus the query at `query_point` (world).
+SpatioTemporalNormal normalWithQuery(const NeighbourhoodMoments& moments,
+                                     const Eigen::Vector3d& query_point,
+                                     const SpatioTemporalNormalConfig& config = {});
+
 // Dynamic evidence only: a reliable normal whose time component exceeds the threshold (0.1 is
 // about 5.7 deg, about 0.1 m/s at time_scale 1). Unreliable results are never "unstable" here.
 inline bool isUnstable(const SpatioTemporalNormal& n, double threshold = 0.1) {

@@ -41,5 +41,7 @@ RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin
 RunConfig loadRunConfig(const std::string& path);  // also ConfigError for an unreadable file
 
 const char* accelUnitName(AccelUnit unit);  // "m/s^2" or "g"
+// "off" / "sequential" / "joint"; throws ConfigError naming `where` otherwise.
+DynamicMode parseDynamicMode(const std::string& text, const std::string& where);
 
 }  // namespace stlio::run

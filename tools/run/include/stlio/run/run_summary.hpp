@@ -13,7 +13,7 @@
 namespace stlio::run {
 
 struct StageSamples {  // per processed scan, ms
-  std::vector<double> propagate, undistort, downsample, registration, map_update, total;
+  std::vector<double> propagate, undistort, downsample, stability, registration, map_update, total;
   void add(const StageTimes& t);
 };
 

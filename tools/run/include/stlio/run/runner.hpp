@@ -24,6 +24,7 @@ struct RunOptions {
   std::string out_dir;
   std::string imu_topic;        // overrides input.imu_topic when not empty
   std::string points_topic;     // overrides input.points_topic when not empty
+  std::string dynamic_mode;     // overrides dynamic.mode when not empty: off, sequential, joint
   bool progress = false;        // draw a progress bar on stderr
   bool quiet = false;           // warnings only, no notes
   std::ostream* log = nullptr;  // warnings and notes, one per line; nullptr: silent

@@ -1,0 +1,109 @@
+#include "stlio/core/stability_classifier.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <stdexcept>
+
+namespace stlio {
+
+StabilityClassifier::StabilityClassifier(const StabilityConfig& config) : config_(config) {
+  if (config.neighbours < 1) throw std::invalid_argument("StabilityClassifier: neighbours < 1");
+  if (!(config.search_radius > 0.0) || !(config.normal.max_distance > 0.0))
+    throw std::invalid_argument("StabilityClassifier: search radii must be positive");
+}
+
+void StabilityClassifier::reset(const std::vector<Eigen::Vector3d>& body_points,
+                                const std::vector<double>& times) {
+  if (body_points.size() != times.size())
+    throw std::invalid_argument("StabilityClassifier: points and times differ in size");
+  body_ = body_points;
+  times_ = times;
+  cache_.assign(body_.size(), PointCache{});
+  for (size_t i = 0; i < times_.size(); ++i) cache_[i].moments.query_time = times_[i];
+  stability_.assign(body_.size(), Stability::kUnreliable);
+  d_abs_.assign(body_.size(), 0.f);
+  searches_.assign(body_.size(), 0);
+  fits_.assign(body_.size(), 0);
+}
+
+template <class Fetch>
+void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world,
+                                        const Fetch& fetch) {
+  PointCache& c = cache_[i];
+  if (c.fetched &&
+      (world - c.last_query).squaredNorm() < config_.reuse_distance * config_.reuse_distance)
+    return;  // a sub-millimetre move cannot change the answer in any way that matters
+  if (fetch(c, world) && searches_[i] < UINT16_MAX) ++searches_[i];
+  c.fetched = true;
+  c.last_query = world;
+  const SpatioTemporalNormal n = normalWithQuery(c.moments, world, config_.normal);
+  if (fits_[i] < UINT16_MAX) ++fits_[i];
+  d_abs_[i] = static_cast<float>(n.d_abs);
+  stability_[i] = !n.reliable                   ? Stability::kUnreliable
+                  : n.d_abs > config_.threshold ? Stability::kUnstable
+                                                : Stability::kStable;
+}
+
+template <class Fetch>
+void StabilityClassifier::classifyAll(const Eigen::Isometry3d& world_T_body, const Fetch& fetch) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, body_.size(), 128),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t i = range.begin(); i < range.end(); ++i)
+                        classifyPoint(i, world_T_body * body_[i], fetch);
+                    });
+}
+
+void StabilityClassifier::classify(const TemporalWindowMap& window,
+                                   const Eigen::Isometry3d& world_T_body) {
+  if (window.frameCount() == 0) {  // nothing to compare with: all unreliable, no work
+    std::fill(stability_.begin(), stability_.end(), Stability::kUnreliable);
+    return;
+  }
+  tbb::enumerable_thread_specific<std::vector<Neighbour>> scratch;
+  const double refetch2 = config_.refetch_distance * config_.refetch_distance;
+  const double small = std::min(config_.search_radius, config_.normal.max_distance);
+  const auto k = static_cast<size_t>(config_.neighbours);
+  classifyAll(world_T_body, [&](PointCache& c, const Eigen::Vector3d& world) {
+    if (c.fetched && (world - c.moments.origin).squaredNorm() <= refetch2) return false;
+    std::vector<Neighbour>& nb = scratch.local();
+    window.radiusNeighbours(world, small, k, nb);
+    // Fewer than k inside the small ball: the k nearest may lie farther out, up to the gate.
+    if (nb.size() < k && small < config_.normal.max_distance)
+      window.radiusNeighbours(world, config_.normal.max_distance, k, nb);
+    c.moments = gatherMoments(world, c.moments.query_time, nb, config_.normal);
+    return true;
+  });
+}
+
+void StabilityClassifier::classify(const TemporalMomentGrid& grid,
+                                   const Eigen::Isometry3d& world_T_body) {
+  if (grid.frameCount() == 0) {
+    std::fill(stability_.begin(), stability_.end(), Stability::kUnreliable);
+    return;
+  }
+  classifyAll(world_T_body, [&](PointCache& c, const Eigen::Vector3d& world) {
+    const std::optional<GridCell> cell = grid.cellOf(world);
+    if (c.fetched && cell && *cell == c.cell) return false;  // same cells: only the query moved
+    if (cell) c.cell = *cell;
+    c.moments = grid.moments(world, c.moments.query_time, config_.normal.time_scale);
+    return true;
+  });
+}
+
+StabilityCounts StabilityClassifier::counts() const {
+  StabilityCounts c;
+  for (Stability s : stability_) {
+    c.stable += s == Stability::kStable;
+    c.unstable += s == Stability::kUnstable;
+    c.unreliable += s == Stability::kUnreliable;
+  }
+  for (size_t i = 0; i < body_.size(); ++i) {
+    c.searches += searches_[i];
+    c.fits += fits_[i];
+  }
+  return c;
+}
+
+}  // namespace stlio

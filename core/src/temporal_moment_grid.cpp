@@ -1,0 +1,209 @@
+#include "stlio/core/temporal_moment_grid.hpp"
+
+#include <tsl/robin_map.h>
+
+#include <bitset>
+#include <cmath>
+#include <deque>
+#include <stdexcept>
+#include <string>
+
+#include "voxel_key.hpp"
+
+namespace stlio {
+namespace {
+
+// Moments of a set of points about an origin (cell centre, reference time), time unscaled.
+struct Moments {
+  double count = 0;
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d outer = Eigen::Matrix4d::Zero();
+
+  // Adds (sign +1) or removes (-1) `m`, taken about an origin `shift` away from this one's
+  // (shift = m's origin - this origin): sum (v + s) (v + s)^T expanded.
+  void add(const Moments& m, const Eigen::Vector4d& shift, double sign) {
+    count += sign * m.count;
+    sum += sign * (m.sum + m.count * shift);
+    outer += sign * (m.outer + shift * m.sum.transpose() + m.sum * shift.transpose() +
+                     m.count * shift * shift.transpose());
+  }
+};
+
+struct Share {  // one frame's points in one cell, about (cell centre, frame time)
+  uint64_t frame_id = 0;
+  double time = 0;
+  Moments moments;
+};
+
+struct Cell {
+  double ref_time = 0;  // time origin of `all`
+  Moments all;          // every share, about (cell centre, ref_time)
+  uint64_t frame_bits = 0;
+  std::vector<Share> shares;  // frame order: the oldest is the front
+};
+
+struct Frame {
+  uint64_t id = 0;
+  double time = 0;
+  size_t points = 0;
+  std::vector<VoxelKey> cells;  // each once
+};
+
+// Aggregates are re-referenced after this long, so their time moments never grow large.
+constexpr double kRebaseSeconds = 10.0;
+
+uint64_t frameBit(uint64_t frame_id) { return uint64_t{1} << (frame_id % 64); }
+
+Eigen::Vector4d shiftOf(double time, double ref_time) {
+  return Eigen::Vector4d(0, 0, 0, time - ref_time);
+}
+
+void rebuild(Cell& c) {
+  c.ref_time = c.shares.front().time;
+  c.all = Moments{};
+  c.frame_bits = 0;
+  for (const Share& s : c.shares) {
+    c.all.add(s.moments, shiftOf(s.time, c.ref_time), 1.0);
+    c.frame_bits |= frameBit(s.frame_id);
+  }
+}
+
+}  // namespace
+
+struct TemporalMomentGrid::Impl {
+  tsl::robin_map<VoxelKey, Cell, VoxelKeyHash> cells;
+  std::deque<Frame> frames;
+  uint64_t next_id = 0;
+  size_t points = 0;
+  double inverse_cell = 1.0;
+};
+
+TemporalMomentGrid::TemporalMomentGrid(const TemporalMomentGridConfig& config)
+    : config_(config), impl_(std::make_unique<Impl>()) {
+  if (!(config.window_seconds > 0.0))
+    throw std::invalid_argument("TemporalMomentGrid: window_seconds must be positive, got " +
+                                std::to_string(config.window_seconds));
+  if (!(config.cell_size > 0.0))
+    throw std::invalid_argument("TemporalMomentGrid: cell_size must be positive, got " +
+                                std::to_string(config.cell_size));
+  impl_->inverse_cell = 1.0 / config.cell_size;
+}
+
+TemporalMomentGrid::~TemporalMomentGrid() = default;
+TemporalMomentGrid::TemporalMomentGrid(TemporalMomentGrid&&) noexcept = default;
+TemporalMomentGrid& TemporalMomentGrid::operator=(TemporalMomentGrid&&) noexcept = default;
+
+std::optional<GridCell> TemporalMomentGrid::cellOf(const Eigen::Vector3d& p) const {
+  // The block's lowest corner cell: the 2 x 2 x 2 cells whose centres surround p.
+  const Eigen::Vector3d shifted = p - Eigen::Vector3d::Constant(0.5 * config_.cell_size);
+  const std::optional<VoxelKey> k = voxelKeyOf(shifted, impl_->inverse_cell);
+  if (!k) return std::nullopt;
+  return GridCell{k->x, k->y, k->z};
+}
+
+void TemporalMomentGrid::insertFrame(double frame_time,
+                                     const std::vector<Eigen::Vector3d>& world_points,
+                                     const std::vector<double>& point_times) {
+  if (world_points.size() != point_times.size())
+    throw std::invalid_argument("TemporalMomentGrid: points and times differ in size");
+  if (!std::isfinite(frame_time) ||
+      (!impl_->frames.empty() && frame_time < impl_->frames.back().time))
+    throw std::invalid_argument("TemporalMomentGrid: frame times must be finite, non-decreasing");
+  Frame& f = impl_->frames.emplace_back();
+  f.id = impl_->next_id++;
+  f.time = frame_time;
+  const double size = config_.cell_size;
+  for (size_t i = 0; i < world_points.size(); ++i) {
+    if (!std::isfinite(point_times[i])) continue;
+    const std::optional<VoxelKey> key = voxelKeyOf(world_points[i], impl_->inverse_cell);
+    if (!key) continue;
+    Cell& cell = impl_->cells[*key];
+    if (cell.shares.empty() || cell.shares.back().frame_id != f.id) {
+      cell.shares.push_back(Share{f.id, frame_time, Moments{}});
+      f.cells.push_back(*key);
+    }
+    const Eigen::Vector3d centre = (Eigen::Vector3d(key->x, key->y, key->z).array() + 0.5) * size;
+    Eigen::Vector4d v;
+    v.head<3>() = world_points[i] - centre;
+    v(3) = point_times[i] - frame_time;
+    Moments& m = cell.shares.back().moments;
+    m.count += 1;
+    m.sum += v;
+    m.outer.noalias() += v * v.transpose();
+    ++f.points;
+  }
+  for (const VoxelKey& key : f.cells) {
+    Cell& cell = impl_->cells.find(key).value();
+    if (cell.shares.size() == 1 || frame_time - cell.ref_time > kRebaseSeconds) {
+      rebuild(cell);
+      continue;
+    }
+    const Share& s = cell.shares.back();
+    cell.all.add(s.moments, shiftOf(s.time, cell.ref_time), 1.0);
+    cell.frame_bits |= frameBit(s.frame_id);
+  }
+  impl_->points += f.points;
+}
+
+void TemporalMomentGrid::popOldestFrame() {
+  const Frame& f = impl_->frames.front();
+  for (const VoxelKey& key : f.cells) {
+    const auto it = impl_->cells.find(key);
+    if (it == impl_->cells.end()) continue;
+    Cell& cell = it.value();
+    if (cell.shares.empty() || cell.shares.front().frame_id != f.id) continue;
+    if (cell.shares.size() == 1) {
+      impl_->cells.erase(it);
+      continue;
+    }
+    const Share& s = cell.shares.front();
+    cell.all.add(s.moments, shiftOf(s.time, cell.ref_time), -1.0);
+    cell.shares.erase(cell.shares.begin());
+    cell.frame_bits = 0;
+    for (const Share& rest : cell.shares) cell.frame_bits |= frameBit(rest.frame_id);
+  }
+  impl_->points -= f.points;
+  impl_->frames.pop_front();
+}
+
+void TemporalMomentGrid::expire(double now) {
+  const double oldest_kept = now - config_.window_seconds;
+  while (!impl_->frames.empty() && impl_->frames.front().time < oldest_kept) popOldestFrame();
+}
+
+NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, double query_time,
+                                                 double time_scale) const {
+  NeighbourhoodMoments out;
+  out.origin = q;
+  out.query_time = query_time;
+  const std::optional<GridCell> base = cellOf(q);
+  if (!base) return out;
+  const double size = config_.cell_size;
+  Moments total;
+  uint64_t bits = 0;
+  for (int32_t dx = 0; dx <= 1; ++dx)
+    for (int32_t dy = 0; dy <= 1; ++dy)
+      for (int32_t dz = 0; dz <= 1; ++dz) {
+        const VoxelKey k{base->x + dx, base->y + dy, base->z + dz};
+        const auto it = impl_->cells.find(k);
+        if (it == impl_->cells.end()) continue;
+        const Cell& c = it->second;
+        Eigen::Vector4d shift;
+        shift.head<3>() = (Eigen::Vector3d(k.x, k.y, k.z).array() + 0.5) * size - q.array();
+        shift(3) = c.ref_time - query_time;
+        total.add(c.all, shift, 1.0);
+        bits |= c.frame_bits;
+      }
+  const Eigen::Vector4d scale(1, 1, 1, time_scale);
+  out.sum = total.sum.cwiseProduct(scale);
+  out.sum_outer = scale.asDiagonal() * total.outer * scale.asDiagonal();
+  out.neighbours = static_cast<int>(std::lround(total.count));
+  out.frames = static_cast<int>(std::bitset<64>(bits).count());
+  return out;
+}
+
+size_t TemporalMomentGrid::pointCount() const { return impl_->points; }
+size_t TemporalMomentGrid::frameCount() const { return impl_->frames.size(); }
+size_t TemporalMomentGrid::cellCount() const { return impl_->cells.size(); }
+
+}  // namespace stlio
