@@ -26,6 +26,7 @@ world:
       length: 900
       width: 12
       height: 6
+      feature_spacing: 5
 objects:
   list:
     - kind: truck

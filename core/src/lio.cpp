@@ -1,6 +1,7 @@
 #include "stlio/core/lio.hpp"
 
 #include <chrono>
+#include <optional>
 
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/iekf_update.hpp"
@@ -74,7 +75,8 @@ struct Lio::Impl {
   VoxelMap map;
   // M_t, as points (nearest) or as per-cell moments (cells): only the configured one is fed.
   TemporalWindowMap window;
-  TemporalMomentGrid grid;
+  std::vector<TemporalMomentGrid> grids;  // finest first
+  std::vector<const TemporalMomentGrid*> grid_levels;
   StabilityClassifier classifier;
   VoxelDownsampler downsampler;
   FilterState state;
@@ -87,8 +89,10 @@ struct Lio::Impl {
       : config(c),
         map(c.map),
         window(c.dynamic.window),
-        grid(TemporalMomentGridConfig{c.dynamic.window.window_seconds, c.dynamic.grid_cell}),
         classifier(c.dynamic.stability) {
+    for (double cell : c.dynamic.grid_cells)
+      grids.emplace_back(TemporalMomentGridConfig{c.dynamic.window.window_seconds, cell});
+    for (const TemporalMomentGrid& g : grids) grid_levels.push_back(&g);
     noise.gyro = c.gyro_noise;
     noise.accel = c.accel_noise;
     noise.gyro_bias_walk = c.gyro_bias_walk;
@@ -216,7 +220,7 @@ struct Lio::Impl {
     if (dynamic) {
       t0 = Clock::now();
       window.expire(scan.end_time);
-      grid.expire(scan.end_time);
+      for (TemporalMomentGrid& g : grids) g.expire(scan.end_time);
       std::vector<Eigen::Vector3d> reg_body(reg.size());
       point_times.resize(reg.size());
       for (size_t k = 0; k < reg.size(); ++k) {
@@ -229,7 +233,7 @@ struct Lio::Impl {
     const auto classifyAt = [&](const Eigen::Isometry3d& pose) {
       const auto t = Clock::now();
       if (dyn.neighbourhood == Neighbourhood::kCells)
-        classifier.classify(grid, pose);
+        classifier.classify(grid_levels, pose);
       else
         classifier.classify(window, pose);
       stability_ms += msSince(t);
@@ -299,7 +303,9 @@ struct Lio::Impl {
       std::vector<Eigen::Vector3d> world_points(world.size());
       for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
       if (dyn.neighbourhood == Neighbourhood::kCells)
-        grid.insertFrame(scan.end_time, world_points, point_times);
+      {
+        for (TemporalMomentGrid& g : grids) g.insertFrame(scan.end_time, world_points, point_times);
+      }
       else
         window.insertFrame(scan.end_time, world_points, point_times);
     }

@@ -1,6 +1,7 @@
 #include "stlio/core/spatio_temporal_normal.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace stlio {
@@ -57,6 +58,7 @@ SpatioTemporalNormal normalWithQuery(const NeighbourhoodMoments& m,
   Eigen::Vector4d n = eig.eigenvectors().col(0).normalized();  // eigenvalues are ascending
   if (n(3) < 0) n = -n;  // the sign is arbitrary; fix it so results compare exactly
   result.normal = n;
+  result.residual_variance = std::max(0.0, eig.eigenvalues()(0));
   result.d_abs = std::abs(n(3));
   result.reliable = true;
   return result;

@@ -1,5 +1,7 @@
 #include "stlio/core/stability_classifier.hpp"
 
+#include "scan_consensus.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -8,11 +10,18 @@
 
 namespace stlio {
 
-StabilityClassifier::StabilityClassifier(const StabilityConfig& config) : config_(config) {
+StabilityClassifier::StabilityClassifier(const StabilityConfig& config)
+    : config_(config), coarse_normal_(config.normal) {
+  coarse_normal_.min_frames = config.coarse_min_frames;
+  consensus_ = std::make_unique<ScanConsensus>();
   if (config.neighbours < 1) throw std::invalid_argument("StabilityClassifier: neighbours < 1");
   if (!(config.search_radius > 0.0) || !(config.normal.max_distance > 0.0))
     throw std::invalid_argument("StabilityClassifier: search radii must be positive");
 }
+
+StabilityClassifier::~StabilityClassifier() = default;
+StabilityClassifier::StabilityClassifier(StabilityClassifier&&) noexcept = default;
+StabilityClassifier& StabilityClassifier::operator=(StabilityClassifier&&) noexcept = default;
 
 void StabilityClassifier::reset(const std::vector<Eigen::Vector3d>& body_points,
                                 const std::vector<double>& times) {
@@ -22,7 +31,9 @@ void StabilityClassifier::reset(const std::vector<Eigen::Vector3d>& body_points,
   times_ = times;
   cache_.assign(body_.size(), PointCache{});
   for (size_t i = 0; i < times_.size(); ++i) cache_[i].moments.query_time = times_[i];
-  stability_.assign(body_.size(), Stability::kUnreliable);
+  raw_.assign(body_.size(), Stability::kUnreliable);
+  stability_ = raw_;
+  if (config_.consensus_cell > 0) consensus_->build(body_, config_.consensus_cell);
   d_abs_.assign(body_.size(), 0.f);
   searches_.assign(body_.size(), 0);
   fits_.assign(body_.size(), 0);
@@ -38,10 +49,11 @@ void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world,
   if (fetch(c, world) && searches_[i] < UINT16_MAX) ++searches_[i];
   c.fetched = true;
   c.last_query = world;
-  const SpatioTemporalNormal n = normalWithQuery(c.moments, world, config_.normal);
+  const SpatioTemporalNormal n =
+      normalWithQuery(c.moments, world, c.coarse ? coarse_normal_ : config_.normal);
   if (fits_[i] < UINT16_MAX) ++fits_[i];
   d_abs_[i] = static_cast<float>(n.d_abs);
-  stability_[i] = !n.reliable                   ? Stability::kUnreliable
+  raw_[i] = !n.reliable                         ? Stability::kUnreliable
                   : n.d_abs > config_.threshold ? Stability::kUnstable
                                                 : Stability::kStable;
 }
@@ -53,12 +65,17 @@ void StabilityClassifier::classifyAll(const Eigen::Isometry3d& world_T_body, con
                       for (size_t i = range.begin(); i < range.end(); ++i)
                         classifyPoint(i, world_T_body * body_[i], fetch);
                     });
+  if (config_.consensus_cell > 0)
+    consensus_->apply(raw_, config_.consensus_share, config_.consensus_min_points, stability_);
+  else
+    stability_ = raw_;
 }
 
 void StabilityClassifier::classify(const TemporalWindowMap& window,
                                    const Eigen::Isometry3d& world_T_body) {
   if (window.frameCount() == 0) {  // nothing to compare with: all unreliable, no work
-    std::fill(stability_.begin(), stability_.end(), Stability::kUnreliable);
+    std::fill(raw_.begin(), raw_.end(), Stability::kUnreliable);
+    stability_ = raw_;
     return;
   }
   tbb::enumerable_thread_specific<std::vector<Neighbour>> scratch;
@@ -77,17 +94,36 @@ void StabilityClassifier::classify(const TemporalWindowMap& window,
   });
 }
 
-void StabilityClassifier::classify(const TemporalMomentGrid& grid,
+void StabilityClassifier::classify(const std::vector<const TemporalMomentGrid*>& levels,
                                    const Eigen::Isometry3d& world_T_body) {
-  if (grid.frameCount() == 0) {
-    std::fill(stability_.begin(), stability_.end(), Stability::kUnreliable);
+  if (levels.empty() || levels.size() > kMaxLevels)
+    throw std::invalid_argument("StabilityClassifier: 1 to 4 grid levels");
+  if (levels.front()->frameCount() == 0) {
+    std::fill(raw_.begin(), raw_.end(), Stability::kUnreliable);
+    stability_ = raw_;
     return;
   }
+  const SpatioTemporalNormalConfig& fine = config_.normal;
   classifyAll(world_T_body, [&](PointCache& c, const Eigen::Vector3d& world) {
-    const std::optional<GridCell> cell = grid.cellOf(world);
-    if (c.fetched && cell && *cell == c.cell) return false;  // same cells: only the query moved
-    if (cell) c.cell = *cell;
-    c.moments = grid.moments(world, c.moments.query_time, config_.normal.time_scale);
+    std::array<GridCell, kMaxLevels> cells{};
+    for (size_t l = 0; l < levels.size(); ++l) {
+      const std::optional<GridCell> cell = levels[l]->cellOf(world);
+      if (!cell) return false;  // non-finite or beyond the grid: stays unreliable
+      cells[l] = *cell;
+    }
+    if (c.fetched && cells == c.cells) return false;  // same blocks: only the query moved
+    c.cells = cells;
+    const double t = c.moments.query_time;
+    for (size_t l = 0; l < levels.size(); ++l) {
+      c.moments = levels[l]->moments(world, t, fine.time_scale);
+      c.coarse = levels.size() > 1 && l + 1 == levels.size();
+      const int min_frames = c.coarse ? config_.coarse_min_frames : fine.min_frames;
+      if (c.moments.neighbours >= fine.min_neighbours && c.moments.frames >= min_frames) break;
+      // The coarsest level only for space without history in the finer one (newly occupied:
+      // what a fast object leaves); partial support stays unreliable, as the coarse cube would
+      // mix the surface with whatever passed near it.
+      if (l + 2 == levels.size() && c.moments.frames > config_.coarse_max_fine_frames) break;
+    }
     return true;
   });
 }

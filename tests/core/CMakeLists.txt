@@ -1,6 +1,8 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/voxel_map_tests.cmake OPTIONAL)
+find_package(TBB REQUIRED)
 stlio_add_test(test_core
   SOURCES test_imu_units.cpp test_imu_init.cpp test_filter_pieces.cpp
           test_temporal_window_map.cpp test_spatio_temporal_normal.cpp
+          test_temporal_moment_grid.cpp test_stability_classifier.cpp
           ${STLIO_VOXEL_MAP_TESTS}
-  LIBS stlio_core)
+  LIBS stlio_core TBB::tbb)

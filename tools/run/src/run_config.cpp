@@ -128,7 +128,27 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
   } else {
     throw ConfigError(m.where("neighbourhood") + ": '" + nb + "' is not cells or nearest");
   }
-  c.grid_cell = m.positive("grid_cell", c.grid_cell);
+  if (m.has("grid_cells")) {
+    const YAML::Node cells = m.raw("grid_cells");
+    if (!cells.IsNull()) {
+      if (!cells.IsSequence() || cells.size() < 1 || cells.size() > StabilityClassifier::kMaxLevels)
+        throw ConfigError(m.where("grid_cells") + ": expected a list of 1 to 4 cell sizes (m)");
+      c.grid_cells.clear();
+      for (size_t i = 0; i < cells.size(); ++i) {
+        double v = 0;
+        try {
+          v = cells[i].as<double>();
+        } catch (const YAML::Exception&) {
+          v = -1;
+        }
+        if (!(v > 0) || !std::isfinite(v) || (!c.grid_cells.empty() && !(v > c.grid_cells.back())))
+          throw ConfigError(m.where("grid_cells") +
+                            ": cell sizes must be positive and increasing, got " +
+                            YAML::Dump(cells[i]));
+        c.grid_cells.push_back(v);
+      }
+    }
+  }
   c.window.window_seconds = m.positive("window_seconds", c.window.window_seconds);
   c.window.max_points = static_cast<size_t>(
       m.integer("window_max_points", static_cast<int>(c.window.max_points), 1000, 100000000));
@@ -145,6 +165,14 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
   s.normal.time_scale = m.positive("time_scale", s.normal.time_scale);
   s.normal.min_neighbours = m.integer("min_neighbours", s.normal.min_neighbours, 3, 1000);
   s.normal.min_frames = m.integer("min_frames", s.normal.min_frames, 1, 1000);
+  s.coarse_min_frames = m.integer("coarse_min_frames", s.coarse_min_frames, 1, 1000);
+  s.coarse_max_fine_frames =
+      m.integer("coarse_max_fine_frames", s.coarse_max_fine_frames, 0, 1000);
+  s.consensus_cell = m.nonNegative("consensus_cell", s.consensus_cell);
+  s.consensus_share = m.positive("consensus_share", s.consensus_share);
+  if (s.consensus_share > 1.0)
+    throw ConfigError(m.where("consensus_share") + ": a share, at most 1");
+  s.consensus_min_points = m.integer("consensus_min_points", s.consensus_min_points, 1, 100000);
   s.normal.min_time_std = m.positive("min_time_std", s.normal.min_time_std);
   if (s.normal.min_neighbours > s.neighbours)
     throw ConfigError(m.where("min_neighbours") + ": must not exceed neighbours (" +

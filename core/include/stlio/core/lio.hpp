@@ -48,7 +48,9 @@ struct DynamicConfig {
   // M_t: the last window_seconds of downsampled scans (window.window_seconds is used by both
   // neighbourhoods; the rest of `window` by nearest, grid_cell by cells).
   TemporalWindowMapConfig window;
-  double grid_cell = 0.5;  // m: the neighbourhood is a cube of twice this edge
+  // m, cell edges of the moment grids, finest first (1 to 4): a neighbourhood is a cube of twice
+  // the edge of the finest grid where it has support (see StabilityClassifier).
+  std::vector<double> grid_cells = {0.5, 2.0};
   StabilityConfig stability;
 };
 

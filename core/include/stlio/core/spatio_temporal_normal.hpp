@@ -25,6 +25,9 @@ struct SpatioTemporalNormal {
   bool reliable = false;
   double d_abs = 0.0;                                // |n(3)|; 0 when unreliable
   Eigen::Vector4d normal = Eigen::Vector4d::Zero();  // unit, d >= 0; zero when unreliable
+  // Smallest eigenvalue of the 4-D covariance (m^2, time scaled): the spread off the fitted
+  // hyperplane. Large when no single moving plane explains the neighbourhood.
+  double residual_variance = 0.0;
   int neighbours = 0;                                // gated neighbours used
   int frames = 0;                                    // distinct frames among them
 };

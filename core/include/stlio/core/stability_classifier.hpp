@@ -7,7 +7,9 @@
 // last answer when the point has barely moved at all.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "stlio/core/spatio_temporal_normal.hpp"
@@ -30,6 +32,18 @@ struct StabilityConfig {
   double refetch_distance = 0.1;  // m: a point moved farther than this is searched again
   double reuse_distance = 0.002;  // m: a point moved less than this keeps its last answer
   SpatioTemporalNormalConfig normal;
+  // Cells with several levels: distinct earlier frames the coarsest level needs (see classify()).
+  // One is enough there: with the query it gives the displacement of a surface that moved out
+  // of the finer neighbourhood within a frame (a car at 12 m/s moves 1.2 m per 10 Hz frame).
+  int coarse_min_frames = 1;
+  // ... and the coarsest level is used only where the next finer one has at most this many.
+  int coarse_max_fine_frames = 1;
+  // Consensus within the scan (0: none): a point whose 2 x 2 x 2 cells of this edge (m) in the
+  // current scan hold at least consensus_min_points points, a share >= consensus_share of them
+  // unstable, is unstable too (motion along a surface is invisible to its normal).
+  double consensus_cell = 0.5;
+  double consensus_share = 0.5;
+  int consensus_min_points = 4;
 };
 
 struct StabilityCounts {
@@ -38,9 +52,14 @@ struct StabilityCounts {
   int fits = 0;      // 4-D fits since reset()
 };
 
+class ScanConsensus;
+
 class StabilityClassifier {
  public:
   explicit StabilityClassifier(const StabilityConfig& config = {});
+  ~StabilityClassifier();
+  StabilityClassifier(StabilityClassifier&&) noexcept;
+  StabilityClassifier& operator=(StabilityClassifier&&) noexcept;
 
   // Starts a scan: its points in the body frame and their absolute times. Forgets every cached
   // neighbourhood.
@@ -49,9 +68,15 @@ class StabilityClassifier {
   // reset() and the last classify() of a scan). Parallel; the answer does not depend on the
   // thread count.
   void classify(const TemporalWindowMap& window, const Eigen::Isometry3d& world_T_body);
-  // The same against the moment grid: the neighbourhood is the 2 x 2 x 2 cells around the
-  // point, gathered again when the point moves into another block.
-  void classify(const TemporalMomentGrid& grid, const Eigen::Isometry3d& world_T_body);
+  // The same against moment grids of growing cell size (at most kMaxLevels): the neighbourhood
+  // is the 2 x 2 x 2 cells around the point in the finest grid where that has support (enough
+  // points and frames), gathered again when the point moves into another block. Small
+  // neighbourhoods mix least (a static road and the traces of the truck that just left it);
+  // larger ones judge sparse surfaces, and the coarsest one objects that move farther than a
+  // fine neighbourhood per frame, which leave no trace in it.
+  static constexpr size_t kMaxLevels = 4;
+  void classify(const std::vector<const TemporalMomentGrid*>& levels,
+                const Eigen::Isometry3d& world_T_body);
 
   const std::vector<Stability>& stability() const { return stability_; }
   const std::vector<float>& dAbs() const { return d_abs_; }  // 0 when unreliable
@@ -62,8 +87,9 @@ class StabilityClassifier {
   struct PointCache {
     NeighbourhoodMoments moments;
     Eigen::Vector3d last_query = Eigen::Vector3d::Constant(1e300);
-    GridCell cell;
+    std::array<GridCell, kMaxLevels> cells{};  // the point's block in every level
     bool fetched = false;
+    bool coarse = false;  // the moments come from the coarsest of several levels
   };
   // Fetch(cache, world) refreshes cache.moments when the neighbourhood must be searched again.
   template <class Fetch>
@@ -72,10 +98,13 @@ class StabilityClassifier {
   void classifyAll(const Eigen::Isometry3d& world_T_body, const Fetch& fetch);
 
   StabilityConfig config_;
+  SpatioTemporalNormalConfig coarse_normal_;  // config_.normal with coarse_min_frames
   std::vector<Eigen::Vector3d> body_;
   std::vector<double> times_;
   std::vector<PointCache> cache_;
-  std::vector<Stability> stability_;
+  std::vector<Stability> raw_;        // the 4-D test alone, per point
+  std::vector<Stability> stability_;  // after the consensus
+  std::unique_ptr<ScanConsensus> consensus_;
   std::vector<float> d_abs_;
   std::vector<uint16_t> searches_, fits_;  // per point since reset(): counters without atomics
 };

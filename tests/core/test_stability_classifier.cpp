@@ -1,0 +1,185 @@
+#include <catch2/catch.hpp>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <random>
+
+#include "stlio/core/stability_classifier.hpp"
+#include "stlio/core/temporal_moment_grid.hpp"
+#include "stlio/core/temporal_window_map.hpp"
+
+using namespace stlio;
+
+namespace {
+
+constexpr double kEpoch = 1.7e9;
+constexpr double kPeriod = 0.1;
+
+// The plane z = v * (t - kEpoch) over 4 m x 4 m, `frames` frames 0.1 s apart, into the window
+// structures; `query` gets the points of the next frame (body = world: identity pose).
+struct Scene {
+  std::vector<TemporalMomentGrid> grids;
+  TemporalWindowMap window{TemporalWindowMapConfig{1.5, 0.5, 100000}};
+  std::vector<Eigen::Vector3d> query;
+  std::vector<double> query_times;
+  std::vector<const TemporalMomentGrid*> levels() const {
+    std::vector<const TemporalMomentGrid*> l;
+    for (const TemporalMomentGrid& g : grids) l.push_back(&g);
+    return l;
+  }
+};
+
+std::vector<Eigen::Vector3d> planeAt(double z, double extent, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-extent, extent);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 400; ++i) pts.emplace_back(u(rng), u(rng), z + noise(rng));
+  return pts;
+}
+
+Scene movingPlane(double v, int frames, const std::vector<double>& cells, unsigned seed = 4) {
+  std::mt19937 rng(seed);
+  Scene s;
+  for (double c : cells) s.grids.emplace_back(TemporalMomentGridConfig{1.5, c});
+  for (int f = 0; f < frames; ++f) {
+    const double t = kEpoch + kPeriod * f;
+    const std::vector<Eigen::Vector3d> pts = planeAt(v * (t - kEpoch), 2.0, rng);
+    const std::vector<double> times(pts.size(), t);
+    for (TemporalMomentGrid& g : s.grids) g.insertFrame(t, pts, times);
+    s.window.insertFrame(t, pts, times);
+  }
+  const double t = kEpoch + kPeriod * frames;
+  s.query = planeAt(v * (t - kEpoch), 1.0, rng);
+  s.query_times.assign(s.query.size(), t);
+  return s;
+}
+
+double meanD(const StabilityClassifier& c) {
+  double sum = 0;
+  for (float d : c.dAbs()) sum += d;
+  return sum / static_cast<double>(c.dAbs().size());
+}
+
+int countOf(const StabilityClassifier& c, Stability s) {
+  int n = 0;
+  for (Stability x : c.stability()) n += x == s;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("stability: a plane moving at known speed gives |d| = v / sqrt(1 + v^2), 0 when static") {
+  // Up to 1 m/s: a 1 m neighbourhood then still holds three frames of the surface.
+  for (const double v : {0.0, 0.3, 0.6, 1.0}) {
+    const Scene s = movingPlane(v, 10, {0.5});
+    StabilityClassifier cells, nearest;
+    cells.reset(s.query, s.query_times);
+    cells.classify(s.levels(), Eigen::Isometry3d::Identity());
+    nearest.reset(s.query, s.query_times);
+    nearest.classify(s.window, Eigen::Isometry3d::Identity());
+    const double expected = v / std::sqrt(1 + v * v);
+    INFO("v = " << v);
+    CHECK(std::abs(meanD(cells) - expected) < 0.03);
+    CHECK(std::abs(meanD(nearest) - expected) < 0.03);
+    const Stability want = v == 0.0 ? Stability::kStable : Stability::kUnstable;
+    CHECK(countOf(cells, want) >= static_cast<int>(0.95 * s.query.size()));
+    CHECK(countOf(nearest, want) >= static_cast<int>(0.95 * s.query.size()));
+  }
+}
+
+TEST_CASE("stability: a newly seen surface is UNRELIABLE, not DYNAMIC") {
+  // The window holds a floor at z = 0; the scan sees a wall at x = 1.5..3 never seen before.
+  std::mt19937 rng(5);
+  TemporalMomentGrid grid(TemporalMomentGridConfig{1.5, 0.5});
+  for (int f = 0; f < 10; ++f) {
+    const double t = kEpoch + kPeriod * f;
+    const std::vector<Eigen::Vector3d> floor = planeAt(0.0, 1.0, rng);
+    grid.insertFrame(t, floor, std::vector<double>(floor.size(), t));
+  }
+  std::vector<Eigen::Vector3d> wall;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) wall.emplace_back(2.5, u(rng), 1.5 + u(rng));
+  StabilityClassifier c;
+  c.reset(wall, std::vector<double>(wall.size(), kEpoch + 1.0));
+  c.classify({&grid}, Eigen::Isometry3d::Identity());
+  CHECK(countOf(c, Stability::kUnreliable) == static_cast<int>(wall.size()));
+
+  // Before the window has anything, every point is unreliable (and used as stable would be).
+  TemporalMomentGrid empty;
+  c.reset(wall, std::vector<double>(wall.size(), kEpoch));
+  c.classify({&empty}, Eigen::Isometry3d::Identity());
+  CHECK(countOf(c, Stability::kUnreliable) == static_cast<int>(wall.size()));
+}
+
+TEST_CASE("stability: an object faster than a fine neighbourhood per frame needs the coarse level") {
+  // 12 m/s at 10 Hz: 1.2 m per frame, so a 1 m neighbourhood holds no earlier frame of it.
+  StabilityConfig config;
+  config.coarse_min_frames = 1;
+  const Scene fine_only = movingPlane(12.0, 10, {0.5});
+  StabilityClassifier c(config);
+  c.reset(fine_only.query, fine_only.query_times);
+  c.classify(fine_only.levels(), Eigen::Isometry3d::Identity());
+  CHECK(countOf(c, Stability::kUnreliable) == static_cast<int>(fine_only.query.size()));
+
+  const Scene both = movingPlane(12.0, 10, {0.5, 2.0});
+  c.reset(both.query, both.query_times);
+  c.classify(both.levels(), Eigen::Isometry3d::Identity());
+  CHECK(countOf(c, Stability::kUnstable) > static_cast<int>(0.9 * both.query.size()));
+  CHECK(meanD(c) > 0.9);
+}
+
+TEST_CASE("stability: the answer follows the pose iterate; unchanged poses cost no fits") {
+  const Scene s = movingPlane(0.0, 10, {0.5});
+  SECTION("cells") {
+    StabilityClassifier c;
+    c.reset(s.query, s.query_times);
+    c.classify(s.levels(), Eigen::Isometry3d::Identity());
+    const StabilityCounts first = c.counts();
+    const double aligned = meanD(c);
+    CHECK(first.stable == static_cast<int>(s.query.size()));
+    c.classify(s.levels(), Eigen::Isometry3d::Identity());
+    CHECK(c.counts().fits == first.fits);  // nothing moved: every answer reused
+    // In a neighbourhood of a hundred points the query itself weighs little: 0.3 m off the
+    // plane tilts the fit a little; 1 m off, the scan is in other cells, where the window has
+    // nothing, and is unreliable. Back at the right pose, the first answer returns exactly.
+    Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+    off.translation().z() = 0.3;
+    c.classify(s.levels(), off);
+    CHECK(c.counts().fits > first.fits);
+    CHECK(meanD(c) > aligned + 0.01);
+    off.translation().z() = 1.0;
+    c.classify(s.levels(), off);
+    CHECK(countOf(c, Stability::kUnreliable) == static_cast<int>(s.query.size()));
+    c.classify(s.levels(), Eigen::Isometry3d::Identity());
+    CHECK(meanD(c) == Approx(aligned).margin(1e-6));
+  }
+  SECTION("nearest") {
+    // With twenty neighbours the query weighs more: 0.3 m off, much of the static plane looks
+    // moving (this is what the paper's joint classification corrects as the pose converges).
+    Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+    off.translation().z() = 0.3;
+    StabilityClassifier c;
+    c.reset(s.query, s.query_times);
+    c.classify(s.window, off);
+    CHECK(countOf(c, Stability::kUnstable) > static_cast<int>(0.4 * s.query.size()));
+    c.classify(s.window, Eigen::Isometry3d::Identity());
+    CHECK(countOf(c, Stability::kStable) >= static_cast<int>(0.95 * s.query.size()));
+  }
+}
+
+TEST_CASE("stability: the result does not depend on the thread count") {
+  const Scene s = movingPlane(0.7, 12, {0.25, 0.5, 2.0});
+  std::vector<float> d1, d2;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    StabilityClassifier c;
+    c.reset(s.query, s.query_times);
+    c.classify(s.levels(), Eigen::Isometry3d::Identity());
+    d1 = c.dAbs();
+  }
+  StabilityClassifier c;
+  c.reset(s.query, s.query_times);
+  c.classify(s.levels(), Eigen::Isometry3d::Identity());
+  d2 = c.dAbs();
+  CHECK(d1 == d2);
+}

@@ -1,0 +1,138 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "stlio/core/temporal_moment_grid.hpp"
+
+using namespace stlio;
+
+namespace {
+
+constexpr double kEpoch = 1.7e9;
+
+struct Stored {
+  Eigen::Vector3d p;
+  double t;
+  int frame;
+};
+
+// The neighbourhood by brute force: points whose cell lies in the 2 x 2 x 2 block around q.
+NeighbourhoodMoments bruteForce(const std::vector<Stored>& pts, const Eigen::Vector3d& q,
+                                double query_time, double cell, double time_scale) {
+  NeighbourhoodMoments m;
+  m.origin = q;
+  m.query_time = query_time;
+  const Eigen::Vector3d base = ((q.array() / cell) - 0.5).floor();
+  std::vector<int> frames;
+  for (const Stored& s : pts) {
+    const Eigen::Vector3d c = (s.p.array() / cell).floor();
+    if (((c - base).array() < 0).any() || ((c - base).array() > 1).any()) continue;
+    Eigen::Vector4d v;
+    v.head<3>() = s.p - q;
+    v(3) = time_scale * (s.t - query_time);
+    m.sum += v;
+    m.sum_outer += v * v.transpose();
+    ++m.neighbours;
+    if (std::find(frames.begin(), frames.end(), s.frame) == frames.end()) frames.push_back(s.frame);
+  }
+  m.frames = static_cast<int>(frames.size());
+  return m;
+}
+
+void checkSame(const NeighbourhoodMoments& a, const NeighbourhoodMoments& b, double tol) {
+  CHECK(a.neighbours == b.neighbours);
+  CHECK(a.frames == b.frames);
+  CHECK((a.sum - b.sum).cwiseAbs().maxCoeff() < tol);
+  CHECK((a.sum_outer - b.sum_outer).cwiseAbs().maxCoeff() < tol);
+}
+
+}  // namespace
+
+TEST_CASE("moment grid: neighbourhood moments equal a brute-force sum, before and after expiry") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), dt(0.0, 0.1);
+  const double cell = 0.5;
+  TemporalMomentGrid grid(TemporalMomentGridConfig{1.0, cell});
+  std::vector<Stored> kept;
+  std::vector<std::vector<Stored>> frames;
+  for (int f = 0; f < 25; ++f) {
+    const double ft = kEpoch + 0.1 * f;
+    std::vector<Eigen::Vector3d> pts;
+    std::vector<double> times;
+    frames.emplace_back();
+    for (int i = 0; i < 400; ++i) {
+      pts.emplace_back(u(rng), u(rng), u(rng));
+      times.push_back(ft - dt(rng));
+      frames.back().push_back(Stored{pts.back(), times.back(), f});
+    }
+    grid.expire(ft);
+    grid.insertFrame(ft, pts, times);
+  }
+  // Frames kept: frame time >= now - 1.0 s, i.e. frames 14..24 (11 frames).
+  grid.expire(kEpoch + 2.4);
+  CHECK(grid.frameCount() == 11);
+  for (int f = 14; f < 25; ++f) kept.insert(kept.end(), frames[f].begin(), frames[f].end());
+  CHECK(grid.pointCount() == kept.size());
+  std::uniform_real_distribution<double> uq(-2.5, 2.5);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d q(uq(rng), uq(rng), uq(rng));
+    const double qt = kEpoch + 2.45;
+    checkSame(grid.moments(q, qt, 1.0), bruteForce(kept, q, qt, cell, 1.0), 1e-7);
+    checkSame(grid.moments(q, qt, 2.5), bruteForce(kept, q, qt, cell, 2.5), 1e-7);
+  }
+}
+
+TEST_CASE("moment grid: the window drops frames older than W seconds, whatever the rate") {
+  TemporalMomentGrid grid(TemporalMomentGridConfig{1.5, 0.5});
+  const std::vector<Eigen::Vector3d> pts{{0.1, 0.1, 0.1}, {0.2, 0.2, 0.2}};
+  // 20 Hz: 1.5 s hold 31 frames (those at now - 1.5 s and later).
+  for (int f = 0; f <= 100; ++f) {
+    const double t = kEpoch + 0.05 * f;
+    grid.expire(t);
+    grid.insertFrame(t, pts, {t, t});
+  }
+  CHECK(grid.frameCount() == 31);
+  CHECK(grid.pointCount() == 62);
+  // Nothing for a while: everything expires, and the cells are freed.
+  grid.expire(kEpoch + 100);
+  CHECK(grid.frameCount() == 0);
+  CHECK(grid.pointCount() == 0);
+  CHECK(grid.cellCount() == 0);
+  CHECK(grid.moments({0.1, 0.1, 0.1}, kEpoch + 100, 1.0).neighbours == 0);
+}
+
+TEST_CASE("moment grid: hours of a static surface do not drift the moments") {
+  // The same 50 points every 0.1 s for 2 hours at an epoch time; only the last 1.5 s count.
+  const double cell = 0.5;
+  TemporalMomentGrid grid(TemporalMomentGridConfig{1.5, cell});
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(100.0, 101.0);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 50; ++i) pts.emplace_back(u(rng), u(rng), 20.0 + 0.01 * i);
+  std::vector<Stored> last;
+  const int frames = 72000;
+  for (int f = 0; f < frames; ++f) {
+    const double t = kEpoch + 0.1 * f;
+    grid.expire(t);
+    grid.insertFrame(t, pts, std::vector<double>(pts.size(), t));
+    if (f >= frames - 16)
+      for (const Eigen::Vector3d& p : pts) last.push_back(Stored{p, t, f});
+  }
+  const double now = kEpoch + 0.1 * (frames - 1);
+  const Eigen::Vector3d q(100.5, 100.5, 20.2);
+  checkSame(grid.moments(q, now, 1.0), bruteForce(last, q, now, cell, 1.0), 1e-6);
+}
+
+TEST_CASE("moment grid: rejects bad configuration and input, skips non-finite points") {
+  CHECK_THROWS_AS(TemporalMomentGrid(TemporalMomentGridConfig{0.0, 0.5}), std::invalid_argument);
+  CHECK_THROWS_AS(TemporalMomentGrid(TemporalMomentGridConfig{1.0, -1.0}), std::invalid_argument);
+  TemporalMomentGrid grid;
+  CHECK_THROWS_AS(grid.insertFrame(kEpoch, {{0, 0, 0}}, {}), std::invalid_argument);
+  grid.insertFrame(kEpoch, {{0, 0, 0}, {NAN, 0, 0}, {1, 1, 1}}, {kEpoch, kEpoch, INFINITY});
+  CHECK(grid.pointCount() == 1);
+  CHECK_THROWS_AS(grid.insertFrame(kEpoch - 1, {}, {}), std::invalid_argument);
+  CHECK_FALSE(grid.cellOf({NAN, 0, 0}).has_value());
+  CHECK(grid.moments({NAN, 0, 0}, kEpoch, 1.0).neighbours == 0);
+}
