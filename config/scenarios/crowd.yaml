@@ -1,11 +1,12 @@
 # Dynamic-object dominated: a crowd surrounds the sensor and walks with it across an open square
-# whose only static structure is the ground, a few poles and low blocks.
+# whose only static structure is the ground, a few poles and low blocks. Seen by a Livox Avia
+# (70 deg field of view), in which the crowd fills most of the picture.
 name: crowd
 description: Handheld walk inside a crowd of 28 people moving with the sensor, sparse statics.
 seed: 31
 duration: 60
 sensor:
-  model: vlp16
+  model: avia
 imu:
   rate: 200
 trajectory:

@@ -1,13 +1,14 @@
-# Geometrically degenerate: a long featureless tunnel driven at vehicle speed, with a truck ahead
-# keeping exactly the sensor's speed (it looks static to the sensor: the classic failure), cars
-# overtaking in the middle lane, and oncoming traffic. A short street before the entrance lets
-# the IMU settle.
+# Geometrically degenerate: a long tunnel driven at vehicle speed, its walls bare but for small
+# fixtures every 5 m (the only hold along the axis: condition numbers in the thousands), with a
+# truck ahead keeping exactly the sensor's speed (it looks static to the sensor: the classic
+# failure), cars overtaking in the middle lane, and oncoming traffic. Seen by a forward-looking
+# Livox Avia, whose view the truck fills. A short street before the entrance lets the IMU settle.
 name: tunnel_traffic
-description: 60 s through an 800 m featureless tunnel at 12 m/s with a truck holding station ahead.
+description: 60 s through a bare 900 m tunnel at 12 m/s with a truck holding station ahead.
 seed: 23
 duration: 60
 sensor:
-  model: vlp16
+  model: avia
 imu:
   rate: 200
 trajectory:

@@ -86,10 +86,7 @@ struct Lio::Impl {
   uint64_t ignored_imu = 0;
 
   explicit Impl(const LioConfig& c)
-      : config(c),
-        map(c.map),
-        window(c.dynamic.window),
-        classifier(c.dynamic.stability) {
+      : config(c), map(c.map), window(c.dynamic.window), classifier(c.dynamic.stability) {
     for (double cell : c.dynamic.grid_cells)
       grids.emplace_back(TemporalMomentGridConfig{c.dynamic.window.window_seconds, cell});
     for (const TemporalMomentGrid& g : grids) grid_levels.push_back(&g);
@@ -302,11 +299,9 @@ struct Lio::Impl {
       // M_t takes the whole scan, moving points included: they are what motion is seen by.
       std::vector<Eigen::Vector3d> world_points(world.size());
       for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
-      if (dyn.neighbourhood == Neighbourhood::kCells)
-      {
+      if (dyn.neighbourhood == Neighbourhood::kCells) {
         for (TemporalMomentGrid& g : grids) g.insertFrame(scan.end_time, world_points, point_times);
-      }
-      else
+      } else
         window.insertFrame(scan.end_time, world_points, point_times);
     }
     result.times.map_update = msSince(t0);

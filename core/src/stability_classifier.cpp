@@ -53,9 +53,9 @@ void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world,
       normalWithQuery(c.moments, world, c.coarse ? coarse_normal_ : config_.normal);
   if (fits_[i] < UINT16_MAX) ++fits_[i];
   d_abs_[i] = static_cast<float>(n.d_abs);
-  raw_[i] = !n.reliable                         ? Stability::kUnreliable
-                  : n.d_abs > config_.threshold ? Stability::kUnstable
-                                                : Stability::kStable;
+  raw_[i] = !n.reliable                   ? Stability::kUnreliable
+            : n.d_abs > config_.threshold ? Stability::kUnstable
+                                          : Stability::kStable;
 }
 
 template <class Fetch>

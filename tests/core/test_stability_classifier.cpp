@@ -1,5 +1,5 @@
-#include <catch2/catch.hpp>
 #include <tbb/global_control.h>
+#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
@@ -111,7 +111,8 @@ TEST_CASE("stability: a newly seen surface is UNRELIABLE, not DYNAMIC") {
   CHECK(countOf(c, Stability::kUnreliable) == static_cast<int>(wall.size()));
 }
 
-TEST_CASE("stability: an object faster than a fine neighbourhood per frame needs the coarse level") {
+TEST_CASE(
+    "stability: an object faster than a fine neighbourhood per frame needs the coarse level") {
   // 12 m/s at 10 Hz: 1.2 m per frame, so a 1 m neighbourhood holds no earlier frame of it.
   StabilityConfig config;
   config.coarse_min_frames = 1;

@@ -11,7 +11,8 @@ stlio_add_test(test_run
     test_decode_errors.cpp
     test_cli.cpp
     test_reporting.cpp
+    test_dynamic_drag.cpp
     ../eval/run_program.cpp
-  LIBS stlio_run stlio_sim stlio_io yaml-cpp nlohmann_json::nlohmann_json)
+  LIBS stlio_run stlio_sim stlio_io stlio_eval_metrics yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(test_run PRIVATE STLIO_RUN_PROGRAM="$<TARGET_FILE:stlio-run>")
 add_dependencies(test_run stlio-run)

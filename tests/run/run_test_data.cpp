@@ -14,8 +14,11 @@ namespace fs = std::filesystem;
 
 namespace stlio::run::test {
 
-std::string simulate(const std::string& dir, const std::string& model, double duration) {
-  const fs::path scenario = fs::path(STLIO_SOURCE_DIR) / "config/scenarios/street_walk.yaml";
+namespace {
+
+std::string simulateFile(const std::string& dir, const std::string& name, const std::string& model,
+                         double duration) {
+  const fs::path scenario = fs::path(STLIO_SOURCE_DIR) / "config/scenarios" / (name + ".yaml");
   sim::Scenario sc = sim::parseScenario(slurp(scenario.string()), scenario.string(), model);
   sc.duration = duration;
   sim::SimOptions options;
@@ -24,6 +27,16 @@ std::string simulate(const std::string& dir, const std::string& model, double du
   fs::remove_all(dir);
   sim::runSimulation(sc, options);
   return (fs::path(options.out_dir) / "data.bag").string();
+}
+
+}  // namespace
+
+std::string simulate(const std::string& dir, const std::string& model, double duration) {
+  return simulateFile(dir, "street_walk", model, duration);
+}
+
+std::string simulateScenario(const std::string& dir, const std::string& name, double duration) {
+  return simulateFile(dir, name, "", duration);
 }
 
 std::string sensorConfig(const std::string& model) {

@@ -28,8 +28,8 @@ struct SpatioTemporalNormal {
   // Smallest eigenvalue of the 4-D covariance (m^2, time scaled): the spread off the fitted
   // hyperplane. Large when no single moving plane explains the neighbourhood.
   double residual_variance = 0.0;
-  int neighbours = 0;                                // gated neighbours used
-  int frames = 0;                                    // distinct frames among them
+  int neighbours = 0;  // gated neighbours used
+  int frames = 0;      // distinct frames among them
 };
 
 // Covariance of the gated neighbours plus the query (x, y, z, t) itself, smallest eigenvector.
