@@ -3,6 +3,8 @@
 #include <chrono>
 #include <optional>
 
+#include <tbb/parallel_for.h>
+
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/iekf_update.hpp"
 #include "stlio/core/imu_propagation.hpp"
@@ -217,7 +219,7 @@ struct Lio::Impl {
     if (dynamic) {
       t0 = Clock::now();
       window.expire(scan.end_time);
-      for (TemporalMomentGrid& g : grids) g.expire(scan.end_time);
+      tbb::parallel_for(size_t{0}, grids.size(), [&](size_t g) { grids[g].expire(scan.end_time); });
       std::vector<Eigen::Vector3d> reg_body(reg.size());
       point_times.resize(reg.size());
       for (size_t k = 0; k < reg.size(); ++k) {
@@ -300,7 +302,9 @@ struct Lio::Impl {
       std::vector<Eigen::Vector3d> world_points(world.size());
       for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
       if (dyn.neighbourhood == Neighbourhood::kCells) {
-        for (TemporalMomentGrid& g : grids) g.insertFrame(scan.end_time, world_points, point_times);
+        tbb::parallel_for(size_t{0}, grids.size(), [&](size_t g) {
+          grids[g].insertFrame(scan.end_time, world_points, point_times);
+        });
       } else
         window.insertFrame(scan.end_time, world_points, point_times);
     }

@@ -35,18 +35,31 @@ struct Share {  // one frame's points in one cell, about (cell centre, frame tim
   Moments moments;
 };
 
+// Cells live in a vector (the hash map holds their index, so its buckets stay small); an emptied
+// cell's slot is reused. Shares are appended in frame order and expire from the front: `first`
+// skips the expired ones, compacted now and then instead of shifting the vector every frame.
 struct Cell {
+  VoxelKey key;
   double ref_time = 0;  // time origin of `all`
-  Moments all;          // every share, about (cell centre, ref_time)
+  Moments all;          // every live share, about (cell centre, ref_time)
   uint64_t frame_bits = 0;
-  std::vector<Share> shares;  // frame order: the oldest is the front
+  std::vector<Share> shares;
+  size_t first = 0;  // shares[first..] are live
+  bool empty() const { return first == shares.size(); }
+  const Share& oldest() const { return shares[first]; }
+  void popOldest() {
+    if (++first * 2 > shares.size() + 8) {
+      shares.erase(shares.begin(), shares.begin() + static_cast<std::ptrdiff_t>(first));
+      first = 0;
+    }
+  }
 };
 
 struct Frame {
   uint64_t id = 0;
   double time = 0;
   size_t points = 0;
-  std::vector<VoxelKey> cells;  // each once
+  std::vector<uint32_t> cells;  // indices of the cells this frame has a share in, each once
 };
 
 // Aggregates are re-referenced after this long, so their time moments never grow large.
@@ -59,10 +72,11 @@ Eigen::Vector4d shiftOf(double time, double ref_time) {
 }
 
 void rebuild(Cell& c) {
-  c.ref_time = c.shares.front().time;
+  c.ref_time = c.oldest().time;
   c.all = Moments{};
   c.frame_bits = 0;
-  for (const Share& s : c.shares) {
+  for (size_t i = c.first; i < c.shares.size(); ++i) {
+    const Share& s = c.shares[i];
     c.all.add(s.moments, shiftOf(s.time, c.ref_time), 1.0);
     c.frame_bits |= frameBit(s.frame_id);
   }
@@ -71,7 +85,9 @@ void rebuild(Cell& c) {
 }  // namespace
 
 struct TemporalMomentGrid::Impl {
-  tsl::robin_map<VoxelKey, Cell, VoxelKeyHash> cells;
+  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> index;
+  std::vector<Cell> cells;
+  std::vector<uint32_t> free_cells;
   std::deque<Frame> frames;
   uint64_t next_id = 0;
   size_t points = 0;
@@ -117,10 +133,24 @@ void TemporalMomentGrid::insertFrame(double frame_time,
     if (!std::isfinite(point_times[i])) continue;
     const std::optional<VoxelKey> key = voxelKeyOf(world_points[i], impl_->inverse_cell);
     if (!key) continue;
-    Cell& cell = impl_->cells[*key];
-    if (cell.shares.empty() || cell.shares.back().frame_id != f.id) {
+    uint32_t slot;
+    if (const auto it = impl_->index.find(*key); it != impl_->index.end()) {
+      slot = it->second;
+    } else {
+      if (impl_->free_cells.empty()) {
+        slot = static_cast<uint32_t>(impl_->cells.size());
+        impl_->cells.emplace_back();
+      } else {
+        slot = impl_->free_cells.back();
+        impl_->free_cells.pop_back();
+      }
+      impl_->cells[slot].key = *key;
+      impl_->index.emplace(*key, slot);
+    }
+    Cell& cell = impl_->cells[slot];
+    if (cell.empty() || cell.shares.back().frame_id != f.id) {
       cell.shares.push_back(Share{f.id, frame_time, Moments{}});
-      f.cells.push_back(*key);
+      f.cells.push_back(slot);
     }
     const Eigen::Vector3d centre = (Eigen::Vector3d(key->x, key->y, key->z).array() + 0.5) * size;
     Eigen::Vector4d v;
@@ -132,9 +162,9 @@ void TemporalMomentGrid::insertFrame(double frame_time,
     m.outer.noalias() += v * v.transpose();
     ++f.points;
   }
-  for (const VoxelKey& key : f.cells) {
-    Cell& cell = impl_->cells.find(key).value();
-    if (cell.shares.size() == 1 || frame_time - cell.ref_time > kRebaseSeconds) {
+  for (uint32_t slot : f.cells) {
+    Cell& cell = impl_->cells[slot];
+    if (cell.shares.size() - cell.first == 1 || frame_time - cell.ref_time > kRebaseSeconds) {
       rebuild(cell);
       continue;
     }
@@ -147,20 +177,21 @@ void TemporalMomentGrid::insertFrame(double frame_time,
 
 void TemporalMomentGrid::popOldestFrame() {
   const Frame& f = impl_->frames.front();
-  for (const VoxelKey& key : f.cells) {
-    const auto it = impl_->cells.find(key);
-    if (it == impl_->cells.end()) continue;
-    Cell& cell = it.value();
-    if (cell.shares.empty() || cell.shares.front().frame_id != f.id) continue;
-    if (cell.shares.size() == 1) {
-      impl_->cells.erase(it);
+  for (uint32_t slot : f.cells) {
+    Cell& cell = impl_->cells[slot];
+    if (cell.empty() || cell.oldest().frame_id != f.id) continue;
+    if (cell.shares.size() - cell.first == 1) {  // its last share: free the cell
+      impl_->index.erase(cell.key);
+      cell.shares.clear();
+      cell.first = 0;
+      impl_->free_cells.push_back(slot);
       continue;
     }
-    const Share& s = cell.shares.front();
-    cell.all.add(s.moments, shiftOf(s.time, cell.ref_time), -1.0);
-    cell.shares.erase(cell.shares.begin());
+    cell.all.add(cell.oldest().moments, shiftOf(cell.oldest().time, cell.ref_time), -1.0);
+    cell.popOldest();
     cell.frame_bits = 0;
-    for (const Share& rest : cell.shares) cell.frame_bits |= frameBit(rest.frame_id);
+    for (size_t i = cell.first; i < cell.shares.size(); ++i)
+      cell.frame_bits |= frameBit(cell.shares[i].frame_id);
   }
   impl_->points -= f.points;
   impl_->frames.pop_front();
@@ -185,9 +216,9 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
     for (int32_t dy = 0; dy <= 1; ++dy)
       for (int32_t dz = 0; dz <= 1; ++dz) {
         const VoxelKey k{base->x + dx, base->y + dy, base->z + dz};
-        const auto it = impl_->cells.find(k);
-        if (it == impl_->cells.end()) continue;
-        const Cell& c = it->second;
+        const auto it = impl_->index.find(k);
+        if (it == impl_->index.end()) continue;
+        const Cell& c = impl_->cells[it->second];
         Eigen::Vector4d shift;
         shift.head<3>() = (Eigen::Vector3d(k.x, k.y, k.z).array() + 0.5) * size - q.array();
         shift(3) = c.ref_time - query_time;
@@ -204,6 +235,6 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
 
 size_t TemporalMomentGrid::pointCount() const { return impl_->points; }
 size_t TemporalMomentGrid::frameCount() const { return impl_->frames.size(); }
-size_t TemporalMomentGrid::cellCount() const { return impl_->cells.size(); }
+size_t TemporalMomentGrid::cellCount() const { return impl_->index.size(); }
 
 }  // namespace stlio

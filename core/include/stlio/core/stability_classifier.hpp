@@ -30,7 +30,7 @@ struct StabilityConfig {
   // The k nearest are first sought within this radius (cheap), then within normal.max_distance.
   double search_radius = 0.5;     // m
   double refetch_distance = 0.1;  // m: a point moved farther than this is searched again
-  double reuse_distance = 0.002;  // m: a point moved less than this keeps its last answer
+  double reuse_distance = 0.01;   // m: a point moved less than this keeps its last answer
   SpatioTemporalNormalConfig normal;
   // Cells with several levels: distinct earlier frames the coarsest level needs (see classify()).
   // One is enough there: with the query it gives the displacement of a surface that moved out
