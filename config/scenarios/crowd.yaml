@@ -1,12 +1,13 @@
 # Dynamic-object dominated: a crowd surrounds the sensor and walks with it across an open square
-# whose only static structure is the ground, a few poles and low blocks. Seen by a Livox Avia
-# (70 deg field of view), in which the crowd fills most of the picture.
+# whose only static structure is the ground, a few poles and low blocks. Seen by a handheld
+# Livox Mid-360, in which the crowd fills most of the picture. (With the Avia's 70 deg view the
+# poles are mostly hidden and the square leaves x, y and yaw to the IMU: no estimator holds it.)
 name: crowd
 description: Handheld walk inside a crowd of 28 people moving with the sensor, sparse statics.
 seed: 31
 duration: 60
 sensor:
-  model: avia
+  model: mid360
 imu:
   rate: 200
 trajectory:

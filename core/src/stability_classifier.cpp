@@ -39,9 +39,9 @@ void StabilityClassifier::reset(const std::vector<Eigen::Vector3d>& body_points,
   fits_.assign(body_.size(), 0);
 }
 
-template <class Fetch>
-void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world,
-                                        const Fetch& fetch) {
+template <class Fetch, class Recheck>
+void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world, const Fetch& fetch,
+                                        const Recheck& recheck) {
   PointCache& c = cache_[i];
   if (c.fetched &&
       (world - c.last_query).squaredNorm() < config_.reuse_distance * config_.reuse_distance)
@@ -49,8 +49,14 @@ void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world,
   if (fetch(c, world) && searches_[i] < UINT16_MAX) ++searches_[i];
   c.fetched = true;
   c.last_query = world;
-  const SpatioTemporalNormal n =
-      normalWithQuery(c.moments, world, c.coarse ? coarse_normal_ : config_.normal);
+  const SpatioTemporalNormalConfig& nc = c.coarse ? coarse_normal_ : config_.normal;
+  SpatioTemporalNormal n = normalWithQuery(c.moments, world, nc);
+  if (n.reliable && n.d_abs > config_.threshold) {
+    if (const std::optional<NeighbourhoodMoments> recent = recheck(c, world)) {
+      const SpatioTemporalNormal r = normalWithQuery(*recent, world, nc);
+      if (r.reliable && r.d_abs <= config_.threshold) n = r;
+    }
+  }
   if (fits_[i] < UINT16_MAX) ++fits_[i];
   d_abs_[i] = static_cast<float>(n.d_abs);
   raw_[i] = !n.reliable                   ? Stability::kUnreliable
@@ -58,12 +64,13 @@ void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world,
                                           : Stability::kStable;
 }
 
-template <class Fetch>
-void StabilityClassifier::classifyAll(const Eigen::Isometry3d& world_T_body, const Fetch& fetch) {
+template <class Fetch, class Recheck>
+void StabilityClassifier::classifyAll(const Eigen::Isometry3d& world_T_body, const Fetch& fetch,
+                                      const Recheck& recheck) {
   tbb::parallel_for(tbb::blocked_range<size_t>(0, body_.size(), 128),
                     [&](const tbb::blocked_range<size_t>& range) {
                       for (size_t i = range.begin(); i < range.end(); ++i)
-                        classifyPoint(i, world_T_body * body_[i], fetch);
+                        classifyPoint(i, world_T_body * body_[i], fetch, recheck);
                     });
   if (config_.consensus_cell > 0)
     consensus_->apply(raw_, config_.consensus_share, config_.consensus_min_points, stability_);
@@ -82,16 +89,21 @@ void StabilityClassifier::classify(const TemporalWindowMap& window,
   const double refetch2 = config_.refetch_distance * config_.refetch_distance;
   const double small = std::min(config_.search_radius, config_.normal.max_distance);
   const auto k = static_cast<size_t>(config_.neighbours);
-  classifyAll(world_T_body, [&](PointCache& c, const Eigen::Vector3d& world) {
-    if (c.fetched && (world - c.moments.origin).squaredNorm() <= refetch2) return false;
-    std::vector<Neighbour>& nb = scratch.local();
-    window.radiusNeighbours(world, small, k, nb);
-    // Fewer than k inside the small ball: the k nearest may lie farther out, up to the gate.
-    if (nb.size() < k && small < config_.normal.max_distance)
-      window.radiusNeighbours(world, config_.normal.max_distance, k, nb);
-    c.moments = gatherMoments(world, c.moments.query_time, nb, config_.normal);
-    return true;
-  });
+  classifyAll(
+      world_T_body,
+      [&](PointCache& c, const Eigen::Vector3d& world) {
+        if (c.fetched && (world - c.moments.origin).squaredNorm() <= refetch2) return false;
+        std::vector<Neighbour>& nb = scratch.local();
+        window.radiusNeighbours(world, small, k, nb);
+        // Fewer than k inside the small ball: the k nearest may lie farther out, up to the gate.
+        if (nb.size() < k && small < config_.normal.max_distance)
+          window.radiusNeighbours(world, config_.normal.max_distance, k, nb);
+        c.moments = gatherMoments(world, c.moments.query_time, nb, config_.normal);
+        return true;
+      },
+      [](const PointCache&, const Eigen::Vector3d&) {
+        return std::optional<NeighbourhoodMoments>{};
+      });
 }
 
 void StabilityClassifier::classify(const std::vector<const TemporalMomentGrid*>& levels,
@@ -104,28 +116,37 @@ void StabilityClassifier::classify(const std::vector<const TemporalMomentGrid*>&
     return;
   }
   const SpatioTemporalNormalConfig& fine = config_.normal;
-  classifyAll(world_T_body, [&](PointCache& c, const Eigen::Vector3d& world) {
-    std::array<GridCell, kMaxLevels> cells{};
-    for (size_t l = 0; l < levels.size(); ++l) {
-      const std::optional<GridCell> cell = levels[l]->cellOf(world);
-      if (!cell) return false;  // non-finite or beyond the grid: stays unreliable
-      cells[l] = *cell;
-    }
-    if (c.fetched && cells == c.cells) return false;  // same blocks: only the query moved
-    c.cells = cells;
-    const double t = c.moments.query_time;
-    for (size_t l = 0; l < levels.size(); ++l) {
-      c.moments = levels[l]->moments(world, t, fine.time_scale);
-      c.coarse = levels.size() > 1 && l + 1 == levels.size();
-      const int min_frames = c.coarse ? config_.coarse_min_frames : fine.min_frames;
-      if (c.moments.neighbours >= fine.min_neighbours && c.moments.frames >= min_frames) break;
-      // The coarsest level only for space without history in the finer one (newly occupied:
-      // what a fast object leaves); partial support stays unreliable, as the coarse cube would
-      // mix the surface with whatever passed near it.
-      if (l + 2 == levels.size() && c.moments.frames > config_.coarse_max_fine_frames) break;
-    }
-    return true;
-  });
+  classifyAll(
+      world_T_body,
+      [&](PointCache& c, const Eigen::Vector3d& world) {
+        std::array<GridCell, kMaxLevels> cells{};
+        for (size_t l = 0; l < levels.size(); ++l) {
+          const std::optional<GridCell> cell = levels[l]->cellOf(world);
+          if (!cell) return false;  // non-finite or beyond the grid: stays unreliable
+          cells[l] = *cell;
+        }
+        if (c.fetched && cells == c.cells) return false;  // same blocks: only the query moved
+        c.cells = cells;
+        const double t = c.moments.query_time;
+        for (size_t l = 0; l < levels.size(); ++l) {
+          c.moments = levels[l]->moments(world, t, fine.time_scale);
+          c.coarse = levels.size() > 1 && l + 1 == levels.size();
+          c.level = static_cast<uint8_t>(l);
+          const int min_frames = c.coarse ? config_.coarse_min_frames : fine.min_frames;
+          if (c.moments.neighbours >= fine.min_neighbours && c.moments.frames >= min_frames) break;
+          // The coarsest level only for space without history in the finer one (newly occupied:
+          // what a fast object leaves); partial support stays unreliable, as the coarse cube would
+          // mix the surface with whatever passed near it.
+          if (l + 2 == levels.size() && c.moments.frames > config_.coarse_max_fine_frames) break;
+        }
+        return true;
+      },
+      [&](const PointCache& c,
+          const Eigen::Vector3d& world) -> std::optional<NeighbourhoodMoments> {
+        if (!(config_.recent_seconds > 0) || c.coarse) return std::nullopt;
+        const double t = c.moments.query_time;
+        return levels[c.level]->moments(world, t, fine.time_scale, t - config_.recent_seconds);
+      });
 }
 
 StabilityCounts StabilityClassifier::counts() const {

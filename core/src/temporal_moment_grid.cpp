@@ -203,7 +203,8 @@ void TemporalMomentGrid::expire(double now) {
 }
 
 NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, double query_time,
-                                                 double time_scale) const {
+                                                 double time_scale, double since) const {
+  const bool all_frames = !(since > -std::numeric_limits<double>::infinity());
   NeighbourhoodMoments out;
   out.origin = q;
   out.query_time = query_time;
@@ -221,9 +222,19 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
         const Cell& c = impl_->cells[it->second];
         Eigen::Vector4d shift;
         shift.head<3>() = (Eigen::Vector3d(k.x, k.y, k.z).array() + 0.5) * size - q.array();
-        shift(3) = c.ref_time - query_time;
-        total.add(c.all, shift, 1.0);
-        bits |= c.frame_bits;
+        if (all_frames) {
+          shift(3) = c.ref_time - query_time;
+          total.add(c.all, shift, 1.0);
+          bits |= c.frame_bits;
+          continue;
+        }
+        for (size_t i = c.first; i < c.shares.size(); ++i) {
+          const Share& s = c.shares[i];
+          if (s.time < since) continue;
+          shift(3) = s.time - query_time;
+          total.add(s.moments, shift, 1.0);
+          bits |= frameBit(s.frame_id);
+        }
       }
   const Eigen::Vector4d scale(1, 1, 1, time_scale);
   out.sum = total.sum.cwiseProduct(scale);

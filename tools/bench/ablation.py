@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
-DEFAULT_PAIRS = ["street_walk:vlp16", "vehicle_street:os1-64", "tunnel_traffic:avia", "crowd:avia"]
+DEFAULT_PAIRS = ["street_walk:vlp16", "vehicle_street:os1-64", "tunnel_traffic:avia", "crowd:mid360"]
 DEFAULT_MODES = ["off", "sequential", "joint"]
 DIVERGED_ATE_PERCENT = 10.0  # ATE RMSE above this share of the path length: diverged
 REFERENCE_MODE = "joint"  # denominator of the ratio table

@@ -57,6 +57,7 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
                   {"consensus_cell", s.consensus_cell},
                   {"consensus_share", s.consensus_share},
                   {"consensus_min_points", s.consensus_min_points},
+                  {"recent_seconds", s.recent_seconds},
                   {"register_unreliable", d.register_unreliable},
                   {"map_unreliable", d.map_unreliable},
                   {"window_seconds", d.window.window_seconds},

@@ -166,13 +166,13 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
   s.normal.min_neighbours = m.integer("min_neighbours", s.normal.min_neighbours, 3, 1000);
   s.normal.min_frames = m.integer("min_frames", s.normal.min_frames, 1, 1000);
   s.coarse_min_frames = m.integer("coarse_min_frames", s.coarse_min_frames, 1, 1000);
-  s.coarse_max_fine_frames =
-      m.integer("coarse_max_fine_frames", s.coarse_max_fine_frames, 0, 1000);
+  s.coarse_max_fine_frames = m.integer("coarse_max_fine_frames", s.coarse_max_fine_frames, 0, 1000);
   s.consensus_cell = m.nonNegative("consensus_cell", s.consensus_cell);
   s.consensus_share = m.positive("consensus_share", s.consensus_share);
   if (s.consensus_share > 1.0)
     throw ConfigError(m.where("consensus_share") + ": a share, at most 1");
   s.consensus_min_points = m.integer("consensus_min_points", s.consensus_min_points, 1, 100000);
+  s.recent_seconds = m.nonNegative("recent_seconds", s.recent_seconds);
   s.normal.min_time_std = m.positive("min_time_std", s.normal.min_time_std);
   if (s.normal.min_neighbours > s.neighbours)
     throw ConfigError(m.where("min_neighbours") + ": must not exceed neighbours (" +

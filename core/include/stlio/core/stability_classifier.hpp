@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "stlio/core/spatio_temporal_normal.hpp"
@@ -42,6 +43,12 @@ struct StabilityConfig {
   // current scan hold at least consensus_min_points points, a share >= consensus_share of them
   // unstable, is unstable too (motion along a surface is invisible to its normal).
   double consensus_cell = 0.5;
+  // Cells: a point unstable over the window is judged again over its last `recent_seconds`
+  // only (0: never), and stable if that says so: a surface that has held still lately is
+  // static now, though something else passed through its neighbourhood earlier (the road
+  // behind a vehicle). Steady motion shows the same |d| over any stretch of the window.
+  // Off by default: in the tunnel scenario it halves the false exclusions but not the error.
+  double recent_seconds = 0.0;
   double consensus_share = 0.5;
   int consensus_min_points = 4;
 };
@@ -90,12 +97,16 @@ class StabilityClassifier {
     std::array<GridCell, kMaxLevels> cells{};  // the point's block in every level
     bool fetched = false;
     bool coarse = false;  // the moments come from the coarsest of several levels
+    uint8_t level = 0;    // the grid they come from
   };
   // Fetch(cache, world) refreshes cache.moments when the neighbourhood must be searched again.
-  template <class Fetch>
-  void classifyPoint(size_t i, const Eigen::Vector3d& world, const Fetch& fetch);
-  template <class Fetch>
-  void classifyAll(const Eigen::Isometry3d& world_T_body, const Fetch& fetch);
+  // Recheck(cache, world) gives the recent-frames moments of an unstable point, or nullopt.
+  template <class Fetch, class Recheck>
+  void classifyPoint(size_t i, const Eigen::Vector3d& world, const Fetch& fetch,
+                     const Recheck& recheck);
+  template <class Fetch, class Recheck>
+  void classifyAll(const Eigen::Isometry3d& world_T_body, const Fetch& fetch,
+                   const Recheck& recheck);
 
   StabilityConfig config_;
   SpatioTemporalNormalConfig coarse_normal_;  // config_.normal with coarse_min_frames

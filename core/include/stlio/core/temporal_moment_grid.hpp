@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -50,8 +51,9 @@ class TemporalMomentGrid {
   // normalWithQuery() takes (origin q, time relative to query_time, scaled by time_scale).
   // `frames` counts distinct frames up to 64; beyond, frames alias and are under-counted, which
   // only makes points look less supported.
-  NeighbourhoodMoments moments(const Eigen::Vector3d& q, double query_time,
-                               double time_scale) const;
+  // With `since`, only the frames of frame_time >= since count (summed frame by frame: slower).
+  NeighbourhoodMoments moments(const Eigen::Vector3d& q, double query_time, double time_scale,
+                               double since = -std::numeric_limits<double>::infinity()) const;
 
   size_t pointCount() const;
   size_t frameCount() const;
