@@ -42,15 +42,15 @@ struct StabilityConfig {
   // Consensus within the scan (0: none): a point whose 2 x 2 x 2 cells of this edge (m) in the
   // current scan hold at least consensus_min_points points, a share >= consensus_share of them
   // unstable, is unstable too (motion along a surface is invisible to its normal).
-  double consensus_cell = 0.5;
+  double consensus_cell = 1.0;
+  double consensus_share = 0.25;
+  int consensus_min_points = 4;
   // Cells: a point unstable over the window is judged again over its last `recent_seconds`
   // only (0: never), and stable if that says so: a surface that has held still lately is
   // static now, though something else passed through its neighbourhood earlier (the road
   // behind a vehicle). Steady motion shows the same |d| over any stretch of the window.
   // Off by default: in the tunnel scenario it halves the false exclusions but not the error.
   double recent_seconds = 0.0;
-  double consensus_share = 0.5;
-  int consensus_min_points = 4;
 };
 
 struct StabilityCounts {
