@@ -38,15 +38,16 @@ struct DynamicConfig {
   DynamicMode mode = DynamicMode::kJoint;
   // joint: classify in the first N iterations, then keep the last answer; 0 = every iteration.
   int classify_iterations = 0;
-  // UNRELIABLE points (too little history to tell) give residuals: they are mostly static
-  // surfaces seen for the first time or again after a while, and dropping them would starve the
-  // registration whenever the view changes.
-  bool register_unreliable = true;
+  // UNRELIABLE points (too little history to tell) give no residuals, as the label contract
+  // says (DESIGN.md: not used for registration). true lets them in (mostly static surfaces seen
+  // anew; the scenario library's errors come out equal or a little lower), but then the label
+  // means "used, too little history to judge".
+  bool register_unreliable = false;
   // UNRELIABLE points enter the long-term map M_v: new surfaces have to, or it never grows.
   bool map_unreliable = true;
   Neighbourhood neighbourhood = Neighbourhood::kCells;
   // M_t: the last window_seconds of downsampled scans (window.window_seconds is used by both
-  // neighbourhoods; the rest of `window` by nearest, grid_cell by cells).
+  // neighbourhoods; the rest of `window` by nearest, grid_cells by cells).
   TemporalWindowMapConfig window;
   // m, cell edges of the moment grids, finest first (1 to 4): a neighbourhood is a cube of twice
   // the edge of the finest grid where it has support (see StabilityClassifier).
