@@ -38,11 +38,11 @@ struct DynamicConfig {
   DynamicMode mode = DynamicMode::kJoint;
   // joint: classify in the first N iterations, then keep the last answer; 0 = every iteration.
   int classify_iterations = 0;
-  // UNRELIABLE points (too little history to tell) give no residuals, as the label contract
-  // says (DESIGN.md: not used for registration). true lets them in (mostly static surfaces seen
-  // anew; the scenario library's errors come out equal or a little lower), but then the label
-  // means "used, too little history to judge".
-  bool register_unreliable = false;
+  // UNRELIABLE points (too little history to tell) give residuals: they are mostly static
+  // surfaces seen anew, and the degenerate tunnel needs them (ATE 0.18-0.49 % of the path over
+  // three seeds with them, 0.32-1.41 % without). DESIGN.md's label text ("not used for
+  // registration") holds only with false; the issue-4 note records the change.
+  bool register_unreliable = true;
   // UNRELIABLE points enter the long-term map M_v: new surfaces have to, or it never grows.
   bool map_unreliable = true;
   Neighbourhood neighbourhood = Neighbourhood::kCells;
