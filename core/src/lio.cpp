@@ -1,7 +1,8 @@
 #include "stlio/core/lio.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <optional>
+#include <limits>
 
 #include <tbb/parallel_for.h>
 
@@ -31,6 +32,18 @@ Matrix18d initialCovariance() {
   return d.asDiagonal();
 }
 
+uint8_t labelOf(Stability s) {
+  switch (s) {
+    case Stability::kStable:
+      return kStatic;
+    case Stability::kUnstable:
+      return kDynamic;
+    case Stability::kUnreliable:
+      return kUnreliable;
+  }
+  return kUnreliable;
+}
+
 }  // namespace
 
 const char* toString(DynamicMode mode) {
@@ -46,18 +59,6 @@ const char* toString(DynamicMode mode) {
 }
 
 const char* toString(Neighbourhood n) { return n == Neighbourhood::kCells ? "cells" : "nearest"; }
-
-uint8_t labelOf(Stability s) {
-  switch (s) {
-    case Stability::kStable:
-      return kStatic;
-    case Stability::kUnstable:
-      return kDynamic;
-    case Stability::kUnreliable:
-      return kUnreliable;
-  }
-  return kUnreliable;
-}
 
 const char* toString(LioState state) {
   switch (state) {
@@ -86,6 +87,7 @@ struct Lio::Impl {
   std::deque<ImuSample> imu;  // front: the last sample at or before state.time once initialised
   std::deque<Scan> scans;
   uint64_t ignored_imu = 0;
+  double last_frame_time = -std::numeric_limits<double>::infinity();  // of M_t
 
   explicit Impl(const LioConfig& c)
       : config(c), map(c.map), window(c.dynamic.window), classifier(c.dynamic.stability) {
@@ -301,12 +303,16 @@ struct Lio::Impl {
       // M_t takes the whole scan, moving points included: they are what motion is seen by.
       std::vector<Eigen::Vector3d> world_points(world.size());
       for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
+      // A scan ending before the last one (clock jitter, reordered input) must not break the
+      // window's time order: its frame is filed at the newest time, its points keep their own.
+      const double frame_time = std::max(scan.end_time, last_frame_time);
+      last_frame_time = frame_time;
       if (dyn.neighbourhood == Neighbourhood::kCells) {
         tbb::parallel_for(size_t{0}, grids.size(), [&](size_t g) {
-          grids[g].insertFrame(scan.end_time, world_points, point_times);
+          grids[g].insertFrame(frame_time, world_points, point_times);
         });
       } else
-        window.insertFrame(scan.end_time, world_points, point_times);
+        window.insertFrame(frame_time, world_points, point_times);
     }
     result.times.map_update = msSince(t0);
 

@@ -21,7 +21,7 @@ bool smallestEigenpair(const Eigen::Matrix4d& c, Eigen::Vector4d* vector, double
   for (int k = 0; k < 6; ++k) x = ldlt.solve(x).normalized();
   const double l = x.dot(c * x);
   const double tol = 1e-9 * scale;
-  if ((c * x - l * x).norm() > 1e-6 * scale) return false;
+  if ((c * x - l * x).norm() > 1e-8 * scale) return false;
   const Eigen::LDLT<Eigen::Matrix4d> shifted(c - (l - tol) * Eigen::Matrix4d::Identity());
   if (shifted.info() != Eigen::Success || !shifted.isPositive()) return false;
   const Eigen::Vector4d d = shifted.vectorD();
@@ -69,8 +69,8 @@ SpatioTemporalNormal normalWithQuery(const NeighbourhoodMoments& m,
   result.frames = m.frames;
   if (m.neighbours < config.min_neighbours || m.frames < config.min_frames) return result;
 
-  // Raw moments about the origin are exact enough here: the origin lies within the gate (1 m,
-  // a window of seconds), so nothing cancels at the scale of the noise.
+  // Raw moments about the origin are exact enough here: the origin lies within the
+  // neighbourhood (metres, a window of seconds), so nothing cancels at the scale of the noise.
   Eigen::Vector4d q;
   q.head<3>() = query_point - m.origin;
   q(3) = 0.0;  // the query's own time is the time origin
@@ -88,6 +88,7 @@ SpatioTemporalNormal normalWithQuery(const NeighbourhoodMoments& m,
     n = eig.eigenvectors().col(0).normalized();  // eigenvalues are ascending
     smallest = eig.eigenvalues()(0);
   }
+  if (!(smallest < config.max_time_residual_share * cov(3, 3))) return result;
   if (n(3) < 0) n = -n;  // the sign is arbitrary; fix it so results compare exactly
   result.normal = n;
   result.residual_variance = std::max(0.0, smallest);

@@ -6,6 +6,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <limits>
 #include <stdexcept>
 
 namespace stlio {
@@ -13,6 +14,11 @@ namespace stlio {
 StabilityClassifier::StabilityClassifier(const StabilityConfig& config)
     : config_(config), coarse_normal_(config.normal) {
   coarse_normal_.min_frames = config.coarse_min_frames;
+  // With one earlier frame the time spread is a single step: a moving surface's fit then keeps
+  // a residual of the order of that spread, so the time-residual gate would refuse every fast
+  // object. The coarse level is only asked where the fine one is empty (coarse_max_fine_frames),
+  // i.e. where no static structure was seen near the point.
+  coarse_normal_.max_time_residual_share = std::numeric_limits<double>::infinity();
   consensus_ = std::make_unique<ScanConsensus>();
   if (config.neighbours < 1) throw std::invalid_argument("StabilityClassifier: neighbours < 1");
   if (!(config.search_radius > 0.0) || !(config.normal.max_distance > 0.0))
@@ -122,7 +128,13 @@ void StabilityClassifier::classify(const std::vector<const TemporalMomentGrid*>&
         std::array<GridCell, kMaxLevels> cells{};
         for (size_t l = 0; l < levels.size(); ++l) {
           const std::optional<GridCell> cell = levels[l]->cellOf(world);
-          if (!cell) return false;  // non-finite or beyond the grid: stays unreliable
+          if (!cell) {  // non-finite or beyond the grid: no neighbourhood, so unreliable
+            NeighbourhoodMoments none;
+            none.query_time = c.moments.query_time;
+            c.moments = none;
+            c.cells = {};
+            return true;
+          }
           cells[l] = *cell;
         }
         if (c.fetched && cells == c.cells) return false;  // same blocks: only the query moved

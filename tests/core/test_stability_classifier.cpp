@@ -88,7 +88,9 @@ TEST_CASE("stability: a plane moving at known speed gives |d| = v / sqrt(1 + v^2
 }
 
 TEST_CASE("stability: a newly seen surface is UNRELIABLE, not DYNAMIC") {
-  // The window holds a floor at z = 0; the scan sees a wall at x = 1.5..3 never seen before.
+  // The window holds a floor at z = 0 over x, y in [-1, 1]; the scan sees a wall at x = 1.2
+  // rising from it, never seen before. Its lower part shares cells with the floor, so those
+  // neighbourhoods are partly filled: still no evidence of motion.
   std::mt19937 rng(5);
   TemporalMomentGrid grid(TemporalMomentGridConfig{1.5, 0.5});
   for (int f = 0; f < 10; ++f) {
@@ -97,18 +99,91 @@ TEST_CASE("stability: a newly seen surface is UNRELIABLE, not DYNAMIC") {
     grid.insertFrame(t, floor, std::vector<double>(floor.size(), t));
   }
   std::vector<Eigen::Vector3d> wall;
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i < 200; ++i) wall.emplace_back(2.5, u(rng), 1.5 + u(rng));
-  StabilityClassifier c;
+  std::uniform_real_distribution<double> u(-1.0, 1.0), h(0.0, 2.0);
+  for (int i = 0; i < 200; ++i) wall.emplace_back(1.2, u(rng), h(rng));
+  StabilityConfig config;
+  config.consensus_cell = 0;  // the 4-D test alone
+  StabilityClassifier c(config);
   c.reset(wall, std::vector<double>(wall.size(), kEpoch + 1.0));
   c.classify({&grid}, Eigen::Isometry3d::Identity());
-  CHECK(countOf(c, Stability::kUnreliable) == static_cast<int>(wall.size()));
+  CHECK(countOf(c, Stability::kUnstable) == 0);
+  CHECK(countOf(c, Stability::kUnreliable) > 100);
 
-  // Before the window has anything, every point is unreliable (and used as stable would be).
+  // Before the window has anything, every point is unreliable.
   TemporalMomentGrid empty;
   c.reset(wall, std::vector<double>(wall.size(), kEpoch));
   c.classify({&empty}, Eigen::Isometry3d::Identity());
   CHECK(countOf(c, Stability::kUnreliable) == static_cast<int>(wall.size()));
+}
+
+TEST_CASE("stability: a static edge seen for a short while is not DYNAMIC") {
+  // Floor z = 0 and wall x = 0 meeting at an edge, 3 frames (0.3 s) of history: around the
+  // edge the points spread more in space than in time, so the smallest direction of a 4-D fit
+  // would be time itself (|d| ~ 1) without the time-residual gate.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), a(0.0, 1.0);
+  const auto edgeScene = [&](int n) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < n; ++i) {
+      pts.emplace_back(a(rng), u(rng), 0.0);
+      pts.emplace_back(0.0, u(rng), a(rng));
+    }
+    return pts;
+  };
+  TemporalMomentGrid fine(TemporalMomentGridConfig{1.5, 0.5});
+  TemporalMomentGrid coarse(TemporalMomentGridConfig{1.5, 2.0});
+  for (int f = 0; f < 3; ++f) {
+    const double t = kEpoch + kPeriod * f;
+    const std::vector<Eigen::Vector3d> pts = edgeScene(200);
+    const std::vector<double> times(pts.size(), t);
+    fine.insertFrame(t, pts, times);
+    coarse.insertFrame(t, pts, times);
+  }
+  const std::vector<Eigen::Vector3d> scan = edgeScene(200);
+  StabilityConfig config;
+  config.consensus_cell = 0;
+  StabilityClassifier c(config);
+  c.reset(scan, std::vector<double>(scan.size(), kEpoch + 0.3));
+  c.classify({&fine, &coarse}, Eigen::Isometry3d::Identity());
+  CHECK(countOf(c, Stability::kUnstable) == 0);
+}
+
+TEST_CASE("stability: the in-scan consensus carries motion onto surfaces moving along themselves") {
+  // A box 6 m long moving at 1 m/s along x: its front face (normal x) shows the motion, its
+  // flank (normal y) moves along itself and, away from the ends, looks static to the normal.
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto boxAt = [&](double x0) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < 600; ++i) pts.emplace_back(x0 + 6.0 * u(rng), 0.0, 1.5 * u(rng));
+    for (int i = 0; i < 150; ++i) pts.emplace_back(x0 + 6.0, 1.0 * u(rng), 1.5 * u(rng));
+    return pts;  // flank first, then front
+  };
+  TemporalMomentGrid fine(TemporalMomentGridConfig{1.5, 0.5});
+  for (int f = 0; f < 10; ++f) {
+    const double t = kEpoch + kPeriod * f;
+    const std::vector<Eigen::Vector3d> pts = boxAt(1.0 * kPeriod * f);
+    fine.insertFrame(t, pts, std::vector<double>(pts.size(), t));
+  }
+  const std::vector<Eigen::Vector3d> scan = boxAt(1.0);
+  const std::vector<double> times(scan.size(), kEpoch + 1.0);
+  const auto unstableIn = [&](const StabilityClassifier& c, size_t from, size_t to) {
+    int n = 0;
+    for (size_t i = from; i < to; ++i) n += c.stability()[i] == Stability::kUnstable;
+    return n;
+  };
+  StabilityConfig alone;
+  alone.consensus_cell = 0;
+  StabilityClassifier without(alone), with;
+  without.reset(scan, times);
+  without.classify({&fine}, Eigen::Isometry3d::Identity());
+  with.reset(scan, times);
+  with.classify({&fine}, Eigen::Isometry3d::Identity());
+  INFO("flank unstable: alone " << unstableIn(without, 0, 600) << ", with consensus "
+                                << unstableIn(with, 0, 600));
+  CHECK(unstableIn(without, 600, scan.size()) > 100);  // the front: seen by the 4-D test itself
+  // One pass extends the motion by about one 2 m block from where the normal saw it.
+  CHECK(unstableIn(with, 0, 600) > unstableIn(without, 0, 600) + 15);
 }
 
 TEST_CASE(
@@ -170,17 +245,15 @@ TEST_CASE("stability: the answer follows the pose iterate; unchanged poses cost 
 
 TEST_CASE("stability: the result does not depend on the thread count") {
   const Scene s = movingPlane(0.7, 12, {0.25, 0.5, 2.0});
-  std::vector<float> d1, d2;
-  {
-    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const auto run = [&](size_t threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     StabilityClassifier c;
     c.reset(s.query, s.query_times);
     c.classify(s.levels(), Eigen::Isometry3d::Identity());
-    d1 = c.dAbs();
-  }
-  StabilityClassifier c;
-  c.reset(s.query, s.query_times);
-  c.classify(s.levels(), Eigen::Isometry3d::Identity());
-  d2 = c.dAbs();
-  CHECK(d1 == d2);
+    return std::make_pair(c.dAbs(), c.stability());
+  };
+  const auto one = run(1);
+  const auto four = run(4);
+  CHECK(one.first == four.first);
+  CHECK(one.second == four.second);
 }

@@ -204,6 +204,39 @@ TEST_CASE("bad values are errors naming the key") {
   CHECK_THAT(errorOf("map: {voxel_size: [1"), Catch::Contains("not valid YAML"));
 }
 
+TEST_CASE("dynamic: keys reach the config, bad values are errors naming the key") {
+  const run::RunConfig c = run::parseRunConfig(
+      "dynamic: {mode: sequential, grid_cells: [0.4, 1.6], threshold: 0.2, consensus_cell: 0,\n"
+      "          window_seconds: 2.0, register_unreliable: false, neighbourhood: nearest}",
+      "test");
+  CHECK(c.lio.dynamic.mode == DynamicMode::kSequential);
+  CHECK(c.lio.dynamic.grid_cells == std::vector<double>{0.4, 1.6});
+  CHECK(c.lio.dynamic.stability.threshold == 0.2);
+  CHECK(c.lio.dynamic.stability.consensus_cell == 0);
+  CHECK(c.lio.dynamic.window.window_seconds == 2.0);
+  CHECK_FALSE(c.lio.dynamic.register_unreliable);
+  CHECK(c.lio.dynamic.neighbourhood == Neighbourhood::kNearest);
+  CHECK(run::parseRunConfig("dynamic: {mode: off}", "test").lio.dynamic.mode == DynamicMode::kOff);
+  CHECK(run::parseRunConfig("", "test").lio.dynamic.mode == DynamicMode::kJoint);
+
+  CHECK_THAT(errorOf("dynamic: {mode: fast}"),
+             Catch::Contains("dynamic.mode") && Catch::Contains("off, sequential or joint"));
+  CHECK_THAT(errorOf("dynamic: {grid_cells: [1.0, 0.5]}"), Catch::Contains("dynamic.grid_cells"));
+  CHECK_THAT(errorOf("dynamic: {grid_cells: [0.001]}"), Catch::Contains("dynamic.grid_cells"));
+  CHECK_THAT(errorOf("dynamic: {grid_cells: [0.5, 1, 2, 4, 8]}"),
+             Catch::Contains("dynamic.grid_cells"));
+  CHECK_THAT(errorOf("dynamic: {threshold: 1.0}"), Catch::Contains("dynamic.threshold"));
+  CHECK_THAT(errorOf("dynamic: {window_seconds: 30}"), Catch::Contains("dynamic.window_seconds"));
+  CHECK_THAT(errorOf("dynamic: {min_frames: 65}"), Catch::Contains("dynamic.min_frames"));
+  CHECK_THAT(errorOf("dynamic: {search_radius: 0.001}"), Catch::Contains("dynamic.search_radius"));
+  CHECK_THAT(errorOf("dynamic: {consensus_cell: 50}"), Catch::Contains("dynamic.consensus_cell"));
+  CHECK_THAT(errorOf("dynamic: {consensus_share: 1.5}"),
+             Catch::Contains("dynamic.consensus_share"));
+  CHECK_THAT(errorOf("dynamic: {neighbourhood: nearest, neighbours: 5, min_neighbours: 10}"),
+             Catch::Contains("dynamic.min_neighbours"));
+  CHECK_THAT(errorOf("dynamic: {windows_seconds: 1}"), Catch::Contains("dynamic.windows_seconds"));
+}
+
 TEST_CASE("a missing config file is a ConfigError naming it") {
   CHECK_THROWS_WITH(run::loadRunConfig("/nonexistent/sensor.yaml"),
                     Catch::Contains("/nonexistent/sensor.yaml"));

@@ -71,7 +71,8 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
                   {"time_scale", s.normal.time_scale},
                   {"min_neighbours", s.normal.min_neighbours},
                   {"min_frames", s.normal.min_frames},
-                  {"min_time_std", s.normal.min_time_std}};
+                  {"min_time_std", s.normal.min_time_std},
+                  {"max_time_residual_share", s.normal.max_time_residual_share}};
   return j;
 }
 

@@ -115,6 +115,17 @@ void readMap(StrictMap m, VoxelMapConfig& c) {
   m.finish();
 }
 
+// Grid cells and search radii: smaller ones make neighbourhoods empty or searches huge.
+constexpr double kMinCell = 0.05, kMaxCell = 20.0;  // m
+
+double cellSize(StrictMap& m, const std::string& key, double fallback) {
+  const double v = m.positive(key, fallback);
+  if (!(v >= kMinCell && v <= kMaxCell))
+    throw ConfigError(m.where(key) + ": must be in [" + std::to_string(kMinCell) + ", " +
+                      std::to_string(kMaxCell) + "] m, got " + std::to_string(v));
+  return v;
+}
+
 void readDynamic(StrictMap m, DynamicConfig& c) {
   c.mode = parseDynamicMode(m.text("mode", toString(c.mode)), m.where("mode"));
   c.classify_iterations = m.integer("classify_iterations", c.classify_iterations, 0, 100);
@@ -141,15 +152,21 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
         } catch (const YAML::Exception&) {
           v = -1;
         }
-        if (!(v > 0) || !std::isfinite(v) || (!c.grid_cells.empty() && !(v > c.grid_cells.back())))
-          throw ConfigError(m.where("grid_cells") +
-                            ": cell sizes must be positive and increasing, got " +
-                            YAML::Dump(cells[i]));
+        if (!(v >= kMinCell && v <= kMaxCell) ||
+            (!c.grid_cells.empty() && !(v > c.grid_cells.back())))
+          throw ConfigError(m.where("grid_cells") + ": cell sizes must increase, each in [" +
+                            std::to_string(kMinCell) + ", " + std::to_string(kMaxCell) +
+                            "] m, got " + YAML::Dump(cells[i]));
         c.grid_cells.push_back(v);
       }
     }
   }
   c.window.window_seconds = m.positive("window_seconds", c.window.window_seconds);
+  // Shorter windows cannot show slow motion; longer ones outgrow the 64 frames a cell tells
+  // apart at 10 Hz and re-reference the cell moments every frame.
+  if (c.window.window_seconds < 0.3 || c.window.window_seconds > 6.0)
+    throw ConfigError(m.where("window_seconds") + ": must be in [0.3, 6] s, got " +
+                      std::to_string(c.window.window_seconds));
   c.window.max_points = static_cast<size_t>(
       m.integer("window_max_points", static_cast<int>(c.window.max_points), 1000, 100000000));
   StabilityConfig& s = c.stability;
@@ -158,23 +175,29 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
     throw ConfigError(m.where("threshold") +
                       ": |d| is at most 1, so the threshold must be below 1");
   s.neighbours = m.integer("neighbours", s.neighbours, 3, 1000);
-  s.search_radius = m.positive("search_radius", s.search_radius);
-  s.normal.max_distance = m.positive("max_distance", s.normal.max_distance);
+  s.search_radius = cellSize(m, "search_radius", s.search_radius);
+  s.normal.max_distance = cellSize(m, "max_distance", s.normal.max_distance);
   s.refetch_distance = m.nonNegative("refetch_distance", s.refetch_distance);
   s.reuse_distance = m.nonNegative("reuse_distance", s.reuse_distance);
   s.normal.time_scale = m.positive("time_scale", s.normal.time_scale);
   s.normal.min_neighbours = m.integer("min_neighbours", s.normal.min_neighbours, 3, 1000);
-  s.normal.min_frames = m.integer("min_frames", s.normal.min_frames, 1, 1000);
-  s.coarse_min_frames = m.integer("coarse_min_frames", s.coarse_min_frames, 1, 1000);
+  // Cells tell at most 64 frames apart.
+  s.normal.min_frames = m.integer("min_frames", s.normal.min_frames, 1, 64);
+  s.coarse_min_frames = m.integer("coarse_min_frames", s.coarse_min_frames, 1, 64);
   s.coarse_max_fine_frames = m.integer("coarse_max_fine_frames", s.coarse_max_fine_frames, 0, 1000);
   s.consensus_cell = m.nonNegative("consensus_cell", s.consensus_cell);
+  if (s.consensus_cell != 0 && !(s.consensus_cell >= kMinCell && s.consensus_cell <= 5.0))
+    throw ConfigError(m.where("consensus_cell") + ": must be 0 (off) or in [" +
+                      std::to_string(kMinCell) + ", 5] m");
   s.consensus_share = m.positive("consensus_share", s.consensus_share);
   if (s.consensus_share > 1.0)
     throw ConfigError(m.where("consensus_share") + ": a share, at most 1");
   s.consensus_min_points = m.integer("consensus_min_points", s.consensus_min_points, 1, 100000);
   s.recent_seconds = m.nonNegative("recent_seconds", s.recent_seconds);
   s.normal.min_time_std = m.positive("min_time_std", s.normal.min_time_std);
-  if (s.normal.min_neighbours > s.neighbours)
+  s.normal.max_time_residual_share =
+      m.positive("max_time_residual_share", s.normal.max_time_residual_share);
+  if (c.neighbourhood == Neighbourhood::kNearest && s.normal.min_neighbours > s.neighbours)
     throw ConfigError(m.where("min_neighbours") + ": must not exceed neighbours (" +
                       std::to_string(s.normal.min_neighbours) + " > " +
                       std::to_string(s.neighbours) + ")");

@@ -19,6 +19,11 @@ struct SpatioTemporalNormalConfig {
   int min_neighbours = 10;     // gated neighbours needed, the query itself not counted
   int min_frames = 3;          // distinct frames among them
   double min_time_std = 1e-3;  // s; a smaller spread of the times counts as no spread
+  // A fit whose residual variance is at least this share of the (scaled) time variance is
+  // unreliable: its smallest direction is time itself, i.e. the history is too short to show
+  // motion against the neighbourhood's own 3-D extent (an edge or a corner in the first frames,
+  // anything in a coarse cube). A moving plane leaves only the noise: a tiny share.
+  double max_time_residual_share = 0.5;
 };
 
 struct SpatioTemporalNormal {

@@ -37,8 +37,10 @@ struct StabilityConfig {
   // One is enough there: with the query it gives the displacement of a surface that moved out
   // of the finer neighbourhood within a frame (a car at 12 m/s moves 1.2 m per 10 Hz frame).
   int coarse_min_frames = 1;
-  // ... and the coarsest level is used only where the next finer one has at most this many.
-  int coarse_max_fine_frames = 1;
+  // ... and the coarsest level is used only where the next finer one has at most this many
+  // frames: 0, space with no history at all near the point, which a fast object leaves (a
+  // static surface seen once nearby is not evidence of motion).
+  int coarse_max_fine_frames = 0;
   // Consensus within the scan (0: none): a point whose 2 x 2 x 2 cells of this edge (m) in the
   // current scan hold at least consensus_min_points points, a share >= consensus_share of them
   // unstable, is unstable too (motion along a surface is invisible to its normal).
