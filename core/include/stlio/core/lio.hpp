@@ -39,8 +39,8 @@ struct DynamicConfig {
   // joint: classify in the first N iterations, then keep the last answer; 0 = every iteration.
   int classify_iterations = 0;
   // UNRELIABLE points (too little history to tell) give residuals: they are mostly static
-  // surfaces seen anew, and the degenerate tunnel needs them (ATE 0.18-0.49 % of the path over
-  // three seeds with them, 0.32-1.41 % without). DESIGN.md's label text ("not used for
+  // surfaces seen anew, and the degenerate tunnel needs them (ATE 0.31-0.36 % of the path over
+  // three seeds with them, 0.43-1.43 % without). DESIGN.md's label text ("not used for
   // registration") holds only with false; the issue-4 note records the change.
   bool register_unreliable = true;
   // UNRELIABLE points enter the long-term map M_v: new surfaces have to, or it never grows.
