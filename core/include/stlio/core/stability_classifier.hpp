@@ -51,7 +51,8 @@ struct StabilityConfig {
   // only (0: never), and stable if that says so: a surface that has held still lately is
   // static now, though something else passed through its neighbourhood earlier (the road
   // behind a vehicle). Steady motion shows the same |d| over any stretch of the window.
-  // Off by default: in the tunnel scenario it halves the false exclusions but not the error.
+  // Off by default: in the tunnel scenario 0.35 s cuts the false exclusions from 26 to 15 % but
+  // triples the error, letting traces of the truck back in.
   double recent_seconds = 0.0;
 };
 
