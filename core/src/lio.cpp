@@ -228,7 +228,7 @@ struct Lio::Impl {
         reg_body[k] = reg[k].body;
         point_times[k] = scan.start_time + scan.points[ds.kept[k]].time;
       }
-      classifier.reset(reg_body, point_times);
+      classifier.reset(std::move(reg_body), point_times);
       stability_ms += msSince(t0);
     }
     const auto classifyAt = [&](const Eigen::Isometry3d& pose) {

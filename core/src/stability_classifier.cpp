@@ -8,6 +8,7 @@
 
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace stlio {
 
@@ -29,14 +30,13 @@ StabilityClassifier::~StabilityClassifier() = default;
 StabilityClassifier::StabilityClassifier(StabilityClassifier&&) noexcept = default;
 StabilityClassifier& StabilityClassifier::operator=(StabilityClassifier&&) noexcept = default;
 
-void StabilityClassifier::reset(const std::vector<Eigen::Vector3d>& body_points,
+void StabilityClassifier::reset(std::vector<Eigen::Vector3d> body_points,
                                 const std::vector<double>& times) {
   if (body_points.size() != times.size())
     throw std::invalid_argument("StabilityClassifier: points and times differ in size");
-  body_ = body_points;
-  times_ = times;
+  body_ = std::move(body_points);
   cache_.assign(body_.size(), PointCache{});
-  for (size_t i = 0; i < times_.size(); ++i) cache_[i].moments.query_time = times_[i];
+  for (size_t i = 0; i < times.size(); ++i) cache_[i].moments.query_time = times[i];
   raw_.assign(body_.size(), Stability::kUnreliable);
   stability_ = raw_;
   if (config_.consensus_cell > 0) consensus_->build(body_, config_.consensus_cell);

@@ -46,6 +46,16 @@ struct Folders {
   fs::path root, sim, run;
 };
 
+// gt_labels.bag and outputs.bag with one scan each, at the trajectories' first stamp.
+void writeLabelBags(const Folders& f, const std::vector<stlio::eval::test::LabelledPoint>& gt,
+                    const std::vector<stlio::eval::test::LabelledPoint>& out) {
+  const int64_t t = 1700000000LL * 1000000000LL;
+  stlio::io::BagWriter gt_bag((f.sim / "gt_labels.bag").string());
+  stlio::io::BagWriter out_bag((f.run / "outputs.bag").string());
+  gt_bag.write("/gt/labels", t, stlio::eval::test::gtLabelCloud(t, gt));
+  out_bag.write("/stlio/labels", t, stlio::eval::test::outputLabelCloud(t, out));
+}
+
 Folders makeFolders(const std::string& name) {
   Folders f;
   f.root = stlio::eval::test::freshDir(name);
@@ -123,17 +133,8 @@ TEST_CASE("exit codes: 2 for usage errors, 1 for missing files and failures") {
 TEST_CASE("labels through the CLI, and a plot, or a warning without gnuplot") {
   const Folders f = makeFolders("cli_labels_plot");
   writeTrajectories(f.sim / "gt.tum", f.run / "trajectory.tum", 0.05);
-  {
-    stlio::io::BagWriter gt((f.sim / "gt_labels.bag").string());
-    stlio::io::BagWriter out((f.run / "outputs.bag").string());
-    const int64_t t = 1700000000LL * 1000000000LL;
-    gt.write(
-        "/gt/labels", t,
-        stlio::eval::test::gtLabelCloud(t, {{0, 0, 0, 0, 0}, {1, 0, 0, 1, 4}, {2, 0, 0, 3, 0}}));
-    out.write("/stlio/labels", t,
-              stlio::eval::test::outputLabelCloud(
-                  t, {{0, 0, 0, 0, 0}, {1, 0, 0, 1, 0}, {2, 0, 0, 3, 0}}));
-  }
+  writeLabelBags(f, {{0, 0, 0, 0, 0}, {1, 0, 0, 1, 4}, {2, 0, 0, 3, 0}},
+                 {{0, 0, 0, 0, 0}, {1, 0, 0, 1, 0}, {2, 0, 0, 3, 0}});
   const std::string png = (f.root / "plot.png").string();
   const auto r =
       runProgram({program(), f.sim.string(), f.run.string(), "--plot", png}, f.root.string());
@@ -165,22 +166,10 @@ TEST_CASE("labels through the CLI, and a plot, or a warning without gnuplot") {
 TEST_CASE("registration-level label figures in the table and the JSON, null when undefined") {
   const Folders f = makeFolders("cli_registration_level");
   writeTrajectories(f.sim / "gt.tum", f.run / "trajectory.tum", 0.05);
-  {
-    stlio::io::BagWriter gt((f.sim / "gt_labels.bag").string());
-    stlio::io::BagWriter out((f.run / "outputs.bag").string());
-    const int64_t t = 1700000000LL * 1000000000LL;
-    // GT static: STATIC, DYNAMIC, UNRELIABLE, UNRELIABLE; GT dynamic: UNRELIABLE only.
-    gt.write(
-        "/gt/labels", t,
-        stlio::eval::test::gtLabelCloud(
-            t,
-            {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, {2, 0, 0, 0, 0}, {3, 0, 0, 0, 0}, {4, 0, 0, 1, 2}}));
-    out.write(
-        "/stlio/labels", t,
-        stlio::eval::test::outputLabelCloud(
-            t,
-            {{0, 0, 0, 0, 0}, {1, 0, 0, 1, 0}, {2, 0, 0, 2, 0}, {3, 0, 0, 2, 0}, {4, 0, 0, 2, 0}}));
-  }
+  // GT static: STATIC, DYNAMIC, UNRELIABLE, UNRELIABLE; GT dynamic: UNRELIABLE only.
+  writeLabelBags(
+      f, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, {2, 0, 0, 0, 0}, {3, 0, 0, 0, 0}, {4, 0, 0, 1, 2}},
+      {{0, 0, 0, 0, 0}, {1, 0, 0, 1, 0}, {2, 0, 0, 2, 0}, {3, 0, 0, 2, 0}, {4, 0, 0, 2, 0}});
   const auto r = runProgram({program(), f.sim.string(), f.run.string()}, f.root.string());
   INFO(r.out << r.err);
   CHECK(r.exit_code == 0);

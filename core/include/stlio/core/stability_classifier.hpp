@@ -73,7 +73,7 @@ class StabilityClassifier {
 
   // Starts a scan: its points in the body frame and their absolute times. Forgets every cached
   // neighbourhood.
-  void reset(const std::vector<Eigen::Vector3d>& body_points, const std::vector<double>& times);
+  void reset(std::vector<Eigen::Vector3d> body_points, const std::vector<double>& times);
   // Classifies every point at `world_T_body` against `window` (which must not change between
   // reset() and the last classify() of a scan). Parallel; the answer does not depend on the
   // thread count.
@@ -114,7 +114,6 @@ class StabilityClassifier {
   StabilityConfig config_;
   SpatioTemporalNormalConfig coarse_normal_;  // config_.normal with coarse_min_frames
   std::vector<Eigen::Vector3d> body_;
-  std::vector<double> times_;
   std::vector<PointCache> cache_;
   std::vector<Stability> raw_;        // the 4-D test alone, per point
   std::vector<Stability> stability_;  // after the consensus
