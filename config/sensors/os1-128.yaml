@@ -44,7 +44,7 @@ map:
   voxel_size: 1.0
   max_layer: 3
   min_points_to_fit: 5
-  planarity_threshold: 0.01
+  planarity_threshold: 0.0025
   max_points_per_plane: 1000
   max_voxels: 50000
   sigma_gate: 3.0

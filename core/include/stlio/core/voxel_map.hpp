@@ -15,7 +15,7 @@ struct VoxelMapConfig {
   double voxel_size = 1.0;            // root voxel edge, m
   int max_layer = 3;                  // octree depth below the root (0 = root only)
   int min_points_to_fit = 5;          // points a node needs before a plane fit
-  double planarity_threshold = 0.01;  // smallest eigenvalue (m^2) below which a node is a plane
+  double planarity_threshold = 0.0025;  // smallest eigenvalue (m^2) below which a node is a plane
   int max_points_per_plane = 1000;    // a plane with this many points is frozen (no more refits)
   // Cap on root voxels: at the end of insert() the least recently updated are dropped (a point
   // routed to a voxel updates it). About 4-5 KB per voxel in a street scene.
