@@ -20,6 +20,12 @@ add_library(stlio_core STATIC
   src/stability_classifier.cpp
   src/scan_consensus.cpp
   src/temporal_moment_grid.cpp
+  src/dbscan.cpp
+  src/short_term_static_map.cpp
+  src/static_map.cpp
+  src/label_upsampling.cpp
+  src/spatial_consistency.cpp
+  src/static_mapping.cpp
   ${STLIO_VOXEL_MAP_SOURCES}
 )
 target_include_directories(stlio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -32,18 +32,6 @@ Matrix18d initialCovariance() {
   return d.asDiagonal();
 }
 
-uint8_t labelOf(Stability s) {
-  switch (s) {
-    case Stability::kStable:
-      return kStatic;
-    case Stability::kUnstable:
-      return kDynamic;
-    case Stability::kUnreliable:
-      return kUnreliable;
-  }
-  return kUnreliable;
-}
-
 }  // namespace
 
 const char* toString(DynamicMode mode) {
@@ -82,6 +70,7 @@ struct Lio::Impl {
   std::vector<const TemporalMomentGrid*> grid_levels;
   StabilityClassifier classifier;
   VoxelDownsampler downsampler;
+  StaticMapping mapping;  // SCC, M_scc and the static map
   FilterState state;
   bool initialised = false;
   std::deque<ImuSample> imu;  // front: the last sample at or before state.time once initialised
@@ -90,7 +79,11 @@ struct Lio::Impl {
   double last_frame_time = -std::numeric_limits<double>::infinity();  // of M_t
 
   explicit Impl(const LioConfig& c)
-      : config(c), map(c.map), window(c.dynamic.window), classifier(c.dynamic.stability) {
+      : config(c),
+        map(c.map),
+        window(c.dynamic.window),
+        classifier(c.dynamic.stability),
+        mapping(c.mapping) {
     for (double cell : c.dynamic.grid_cells)
       grids.emplace_back(TemporalMomentGridConfig{c.dynamic.window.window_seconds, cell});
     for (const TemporalMomentGrid& g : grids) grid_levels.push_back(&g);
@@ -316,17 +309,15 @@ struct Lio::Impl {
     }
     result.times.map_update = msSince(t0);
 
-    if (!dynamic) {
-      for (size_t i = 0; i < scan.points.size(); ++i)
-        if (in_range[i]) result.labels[scan.points[i].index] = kStatic;
-    } else {
-      const std::vector<Stability>& st = classifier.stability();
-      for (size_t i = 0; i < scan.points.size(); ++i) {
-        const int32_t rep = ds.represented_by[i];
-        if (in_range[i] && rep >= 0)
-          result.labels[scan.points[i].index] = labelOf(st[static_cast<size_t>(rep)]);
-      }
-    }
+    t0 = Clock::now();
+    StaticMappingOutput mapped =
+        mapping.process(scan.end_time, pose, body, ds, config.downsample_voxel,
+                        dynamic ? &classifier.stability() : nullptr);
+    for (size_t i = 0; i < scan.points.size(); ++i)
+      result.labels[scan.points[i].index] = mapped.labels[i];
+    result.map_delta = std::move(mapped.delta);
+    result.mapping = mapped.counts;
+    result.times.mapping = msSince(t0);
     result.has_pose = true;
     result.world_T_body = pose;
     result.velocity = state.velocity;
@@ -354,6 +345,7 @@ void Lio::addScan(Scan scan) { impl_->scans.push_back(std::move(scan)); }
 bool Lio::ready() const { return impl_->ready(); }
 size_t Lio::queuedScans() const { return impl_->scans.size(); }
 const VoxelMap& Lio::map() const { return impl_->map; }
+const StaticMap& Lio::staticMap() const { return impl_->mapping.map(); }
 
 ScanResult Lio::processNext() {
   Scan scan = std::move(impl_->scans.front());

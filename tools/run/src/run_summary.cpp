@@ -38,6 +38,7 @@ void StageSamples::add(const StageTimes& t) {
   stability.push_back(t.stability);
   registration.push_back(t.registration);
   map_update.push_back(t.map_update);
+  mapping.push_back(t.mapping);
   total.push_back(t.total());
 }
 
@@ -81,7 +82,8 @@ std::string summaryJson(const RunSummary& s) {
                            {"downsample", statsJson(s.stages.downsample)},
                            {"stability", statsJson(s.stages.stability)},
                            {"registration", statsJson(s.stages.registration)},
-                           {"map_update", statsJson(s.stages.map_update)}};
+                           {"map_update", statsJson(s.stages.map_update)},
+                           {"mapping", statsJson(s.stages.mapping)}};
   j["timing"] = timing;
   j["warnings"] = s.warnings;
   j["config"] = configJson(s.config);

@@ -15,6 +15,7 @@
 #include "stlio/core/point_label.hpp"
 #include "stlio/core/scan.hpp"
 #include "stlio/core/stability_classifier.hpp"
+#include "stlio/core/static_mapping.hpp"
 #include "stlio/core/temporal_window_map.hpp"
 #include "stlio/core/voxel_map.hpp"
 
@@ -77,6 +78,7 @@ struct LioConfig {
   int min_matches = 20;  // fewer matched points: the scan does not update the state
   VoxelMapConfig map;
   DynamicConfig dynamic;
+  StaticMappingConfig mapping;  // spatial consistency check and static map
 };
 
 enum class LioState { kInitialising, kTracking, kDegraded };
@@ -87,8 +89,9 @@ struct StageTimes {  // wall-clock ms per stage of one scan
   double stability = 0;     // spatio-temporal classification, every iteration summed
   double registration = 0;  // IEKF without the classification
   double map_update = 0;    // M_v and M_t
+  double mapping = 0;       // labels to raw points, spatial consistency check, M_scc, static map
   double total() const {
-    return propagate + undistort + downsample + stability + registration + map_update;
+    return propagate + undistort + downsample + stability + registration + map_update + mapping;
   }
 };
 
@@ -104,9 +107,11 @@ struct ScanResult {
   // R_true = Exp(d) R, as nav_msgs/Odometry expects (in its own x y z rx ry rz order).
   Eigen::Matrix<double, 6, 6> pose_cov = Eigen::Matrix<double, 6, 6>::Identity();
   // One per input point (Scan::input_point_count), input order: FILTERED outside the range
-  // limits, else the registration-level stability of the point's downsampling voxel (STATIC,
-  // DYNAMIC = unstable, UNRELIABLE; all STATIC in mode off).
+  // limits, else the final label after the spatial consistency check (StaticMapping); all
+  // STATIC in mode off.
   std::vector<uint8_t> labels;
+  MapDelta map_delta;            // what this scan changed in the static map
+  StaticMappingCounts mapping;   // clusters and their verdicts, map sizes
   // Degeneracy: smallest eigenvalue of the rotation / position blocks of the update's
   // information matrix (H^T R^-1 H); small = weakly constrained directions.
   double degeneracy_rotation = 0, degeneracy_position = 0;
@@ -143,6 +148,7 @@ class Lio {
 
   size_t queuedScans() const;
   const VoxelMap& map() const;
+  const StaticMap& staticMap() const;
 
  private:
   struct Impl;

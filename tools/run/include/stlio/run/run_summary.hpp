@@ -13,7 +13,8 @@
 namespace stlio::run {
 
 struct StageSamples {  // per processed scan, ms
-  std::vector<double> propagate, undistort, downsample, stability, registration, map_update, total;
+  std::vector<double> propagate, undistort, downsample, stability, registration, map_update,
+      mapping, total;
   void add(const StageTimes& t);
 };
 

@@ -1,0 +1,87 @@
+#pragma once
+// The static map: world-frame points at `resolution` (one kept point per cell of that edge, the
+// first seen), fed with STATIC points only. A region that later proves dynamic (a DYNAMIC point
+// falls in it) loses every point it holds: regions are voxels of `removal_voxel` edge, an integer
+// multiple (1 to 4) of the resolution, so a region's cells fit one 64-bit occupancy mask and a
+// point costs one hash lookup (none when it falls in the same region as the point before).
+//
+// Every update returns a delta (points added, regions removed, version) that a consumer applies
+// with StaticMapReplica to hold exactly the same map; snapshot() gives the whole map at once.
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace stlio {
+
+struct StaticMapConfig {
+  double resolution = 0.05;    // m: a point in a cell that already holds one is dropped
+  double removal_voxel = 0.2;  // m: edge of the regions a DYNAMIC point clears, 1-4 x resolution
+  size_t max_points = 50000000;  // hard cap (about 1.5 GB): further points are refused, counted
+};
+
+struct RegionKey {
+  int32_t x = 0, y = 0, z = 0;  // floor(p / removal_voxel)
+  bool operator==(const RegionKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+struct MapDelta {
+  uint64_t version = 0;       // the map's version after this delta: previous + 1
+  double removal_voxel = 0;   // m, edge of the removed regions
+  std::vector<RegionKey> removed;       // applied first: every point in these regions goes
+  std::vector<Eigen::Vector3f> added;   // then these are added
+};
+
+// A full copy: the points in a canonical order (sorted by region, then cell), and the version.
+struct MapSnapshot {
+  uint64_t version = 0;
+  double resolution = 0, removal_voxel = 0;
+  std::vector<Eigen::Vector3f> points;
+};
+
+class StaticMap {
+ public:
+  // Throws std::invalid_argument unless resolution > 0 and removal_voxel / resolution is 1, 2, 3
+  // or 4.
+  explicit StaticMap(const StaticMapConfig& config = {});
+  ~StaticMap();
+  StaticMap(StaticMap&&) noexcept;
+  StaticMap& operator=(StaticMap&&) noexcept;
+
+  // One scan: clears the regions of `dynamic_points`, then adds `static_points` (world frame).
+  // Non-finite points are skipped. Returns what changed, version incremented even when nothing did.
+  MapDelta update(const std::vector<Eigen::Vector3d>& static_points,
+                  const std::vector<Eigen::Vector3d>& dynamic_points);
+
+  MapSnapshot snapshot() const;
+  uint64_t version() const;
+  size_t size() const;
+  size_t refusedPoints() const;  // at the cap, ever
+  const StaticMapConfig& config() const { return config_; }
+
+ private:
+  struct Impl;
+  StaticMapConfig config_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The consumer's side: rebuilds the map from deltas alone. apply() throws std::runtime_error on
+// a version gap (a lost delta) or a change of removal voxel, leaving the replica unchanged;
+// reset() starts over from a snapshot (a late joiner).
+class StaticMapReplica {
+ public:
+  StaticMapReplica();
+  ~StaticMapReplica();
+  void reset(const MapSnapshot& snapshot);
+  void apply(const MapDelta& delta);
+  MapSnapshot snapshot() const;  // same canonical order as StaticMap::snapshot()
+  uint64_t version() const;
+  size_t size() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace stlio

@@ -1,0 +1,61 @@
+#include "stlio/core/label_upsampling.hpp"
+
+#include <tsl/robin_map.h>
+
+#include <limits>
+#include <stdexcept>
+
+#include "voxel_key.hpp"
+
+namespace stlio {
+
+std::vector<int32_t> nearestRepresentatives(const std::vector<Eigen::Vector3d>& points,
+                                            const Downsampled& ds, double voxel,
+                                            const std::vector<uint8_t>& classes, uint8_t focus) {
+  if (ds.represented_by.size() != points.size() || classes.size() != ds.kept.size())
+    throw std::invalid_argument("nearestRepresentatives: sizes do not match the downsampling");
+  const double inverse = 1.0 / voxel;
+  tsl::robin_map<VoxelKey, int32_t, VoxelKeyHash> by_voxel;
+  by_voxel.reserve(ds.kept.size());
+  std::vector<VoxelKey> keys(ds.kept.size());
+  for (size_t k = 0; k < ds.kept.size(); ++k) {
+    keys[k] = *voxelKeyOf(points[ds.kept[k]], inverse);  // kept points are finite
+    by_voxel.emplace(keys[k], static_cast<int32_t>(k));
+  }
+  const auto forNeighbours = [&](const VoxelKey& c, auto&& f) {
+    for (int32_t dx = -1; dx <= 1; ++dx)
+      for (int32_t dy = -1; dy <= 1; ++dy)
+        for (int32_t dz = -1; dz <= 1; ++dz) {
+          const auto it = by_voxel.find(VoxelKey{c.x + dx, c.y + dy, c.z + dz});
+          if (it != by_voxel.end()) f(it->second);
+        }
+  };
+  // Voxels of the focus class next to another class, and those others, are the boundary: their
+  // points are searched.
+  std::vector<uint8_t> boundary(ds.kept.size(), 0);
+  for (size_t k = 0; k < ds.kept.size(); ++k) {
+    if (classes[k] != focus) continue;
+    forNeighbours(keys[k], [&](int32_t j) {
+      if (classes[static_cast<size_t>(j)] == focus) return;
+      boundary[k] = 1;
+      boundary[static_cast<size_t>(j)] = 1;
+    });
+  }
+
+  std::vector<int32_t> out(ds.represented_by);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int32_t own = out[i];
+    if (own < 0 || !boundary[static_cast<size_t>(own)]) continue;
+    double best = std::numeric_limits<double>::infinity();
+    forNeighbours(keys[static_cast<size_t>(own)], [&](int32_t j) {
+      const double d2 = (points[ds.kept[static_cast<size_t>(j)]] - points[i]).squaredNorm();
+      if (d2 < best || (d2 == best && j < out[i])) {
+        best = d2;
+        out[i] = j;
+      }
+    });
+  }
+  return out;
+}
+
+}  // namespace stlio

@@ -1,0 +1,61 @@
+#include "stlio/core/static_mapping.hpp"
+
+#include "stlio/core/label_upsampling.hpp"
+#include "stlio/core/point_label.hpp"
+
+namespace stlio {
+
+StaticMapping::StaticMapping(const StaticMappingConfig& config)
+    : config_(config), short_term_(config.consistency.short_term), map_(config.map) {}
+StaticMapping::~StaticMapping() = default;
+StaticMapping::StaticMapping(StaticMapping&&) noexcept = default;
+StaticMapping& StaticMapping::operator=(StaticMapping&&) noexcept = default;
+
+StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d& world_T_body,
+                                           const std::vector<Eigen::Vector3d>& body,
+                                           const Downsampled& ds, double voxel,
+                                           const std::vector<Stability>* stability) {
+  StaticMappingOutput out;
+  std::vector<Eigen::Vector3d> world(body.size());
+  for (size_t i = 0; i < body.size(); ++i) world[i] = world_T_body * body[i];
+  if (stability) {
+    std::vector<uint8_t> classes(stability->size());
+    for (size_t k = 0; k < classes.size(); ++k) classes[k] = static_cast<uint8_t>((*stability)[k]);
+    const std::vector<int32_t> source = nearestRepresentatives(
+        body, ds, voxel, classes, static_cast<uint8_t>(Stability::kUnstable));
+    std::vector<Eigen::Vector3d> ds_world(ds.kept.size());
+    for (size_t k = 0; k < ds.kept.size(); ++k) ds_world[k] = world[ds.kept[k]];
+    SpatialConsistencyResult scc = spatialConsistencyCheck(world, source, ds_world, *stability,
+                                                           short_term_, config_.consistency);
+    out.labels = std::move(scc.labels);
+    out.counts.clusters = static_cast<int>(scc.clusters.size());
+    out.counts.noise_points = scc.noise_points;
+    for (const ClusterSummary& c : scc.clusters) {
+      out.counts.dynamic += c.verdict == ClusterVerdict::kDynamic;
+      out.counts.false_positive += c.verdict == ClusterVerdict::kFalsePositive;
+      out.counts.too_small += c.verdict == ClusterVerdict::kTooSmall;
+      out.counts.outliers +=
+          c.verdict == ClusterVerdict::kTooLarge || c.verdict == ClusterVerdict::kElongated;
+    }
+  } else {
+    out.labels.assign(body.size(), kFiltered);
+    for (size_t i = 0; i < body.size(); ++i)
+      if (ds.represented_by[i] >= 0) out.labels[i] = kStatic;
+  }
+  std::vector<Eigen::Vector3d> static_points, dynamic_points;
+  static_points.reserve(world.size());
+  for (size_t i = 0; i < world.size(); ++i) {
+    if (out.labels[i] == kStatic) static_points.push_back(world[i]);
+    if (out.labels[i] == kDynamic) dynamic_points.push_back(world[i]);
+  }
+  short_term_.update(time, world_T_body.translation(), static_points);
+  out.delta = map_.update(static_points, dynamic_points);
+  out.counts.map_points = map_.size();
+  out.counts.scc_static_voxels = short_term_.staticVoxelCount();
+  return out;
+}
+
+const StaticMap& StaticMapping::map() const { return map_; }
+const ShortTermStaticMap& StaticMapping::shortTerm() const { return short_term_; }
+
+}  // namespace stlio
