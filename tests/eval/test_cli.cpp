@@ -73,7 +73,8 @@ TEST_CASE("short form evaluates what is there and says what is absent") {
   writeTrajectories(f.sim / "gt.tum", f.run / "trajectory.tum", 0.1);
   // The map pair too; no label bags.
   stlio::io::writePcd((f.sim / "gt_cloud.pcd").string(), {{0, 0, 0, 0}, {5, 0, 0, 1}});
-  stlio::io::writePcd((f.run / "static_map.pcd").string(), {{0.01f, 0, 0, 0}});
+  // The runner's map is in the estimate's frame: shifted by 2 m like the trajectory.
+  stlio::io::writePcd((f.run / "static_map.pcd").string(), {{2.01f, 0, 0, 0}});
   const std::string json_file = (f.root / "out.json").string();
   const auto r =
       runProgram({program(), f.sim.string(), f.run.string(), "--json", json_file}, f.root.string());
@@ -91,10 +92,18 @@ TEST_CASE("short form evaluates what is there and says what is absent") {
   CHECK(j["map"]["status"] == "ok");
   CHECK(j["map"]["sa"].get<double>() == Approx(1.0));
   CHECK(j["map"]["da"].get<double>() == Approx(1.0));
+  CHECK(j["map"]["aligned_by_trajectory"] == true);
   std::ifstream in(json_file);
   std::string file_line;
   std::getline(in, file_line);
   CHECK(nlohmann::json::parse(file_line) == j);
+
+  // Scored where it is, the map misses the static point by 2 m.
+  const auto raw = runProgram({program(), f.sim.string(), f.run.string(), "--map-no-align"},
+                              f.root.string());
+  const auto k = lastJsonLine(raw.out);
+  CHECK(k["map"]["aligned_by_trajectory"] == false);
+  CHECK(k["map"]["sa"].get<double>() == Approx(0.0));
 }
 
 TEST_CASE("exit codes: 2 for usage errors, 1 for missing files and failures") {

@@ -124,7 +124,9 @@ EvaluationReport runEvaluation(const EvaluationRequest& r) {
              resolve("gt_map", "--gt-map", r.gt_map_pcd, r.sim_dir, "gt_cloud.pcd"),
              resolve("map", "--map", r.map_pcd, r.run_dir, "static_map.pcd"),
              [&](const std::string& gt, const std::string& map) {
-               report.map = evaluateMapFiles(map, gt, r.map_radius);
+               const bool align = r.map_align && report.trajectory.has_value();
+               report.map = evaluateMapFiles(map, gt, r.map_radius,
+                                             align ? &report.trajectory->alignment : nullptr);
              });
   return report;
 }

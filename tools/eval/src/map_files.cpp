@@ -7,7 +7,7 @@
 namespace stlio::eval {
 
 MapMetrics evaluateMapFiles(const std::string& output_pcd, const std::string& gt_pcd,
-                            double radius) {
+                            double radius, const Eigen::Isometry3d* output_to_gt) {
   const io::PcdCloud gt = io::readPcd(gt_pcd);
   if (!gt.has_intensity) {
     throw std::runtime_error(gt_pcd + " has no intensity field (0 static, 1 dynamic expected)");
@@ -29,8 +29,13 @@ MapMetrics evaluateMapFiles(const std::string& output_pcd, const std::string& gt
   const io::PcdCloud map = io::readPcd(output_pcd);
   std::vector<Eigen::Vector3f> map_points;
   map_points.reserve(map.points.size());
-  for (const io::PcdPoint& p : map.points) map_points.emplace_back(p.x, p.y, p.z);
-  return evaluateMap(gt_points, gt_dynamic, map_points, radius);
+  for (const io::PcdPoint& p : map.points) {
+    const Eigen::Vector3d q(p.x, p.y, p.z);
+    map_points.push_back((output_to_gt ? *output_to_gt * q : q).cast<float>());
+  }
+  MapMetrics m = evaluateMap(gt_points, gt_dynamic, map_points, radius);
+  m.aligned = output_to_gt != nullptr;
+  return m;
 }
 
 }  // namespace stlio::eval

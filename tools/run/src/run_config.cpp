@@ -206,6 +206,55 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
   m.finish();
 }
 
+// Bounds checked here for clear errors; the classes check them again.
+void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
+  c.enabled = m.get<bool>("enabled", c.enabled);
+  c.cluster.eps = m.positive("eps", c.cluster.eps);
+  c.cluster.min_points = m.integer("min_neighbours", c.cluster.min_points, 1, 1000);
+  c.min_cluster_points = m.integer("min_cluster_points", c.min_cluster_points, 1, 100000000);
+  c.max_cluster_points =
+      m.integer("max_cluster_points", c.max_cluster_points, c.min_cluster_points, 100000000);
+  c.max_box_volume = m.positive("max_box_volume", c.max_box_volume);
+  c.max_elongation = m.positive("max_elongation", c.max_elongation);
+  if (c.max_elongation < 1.0)
+    throw ConfigError(m.where("max_elongation") + ": a ratio of box edges, at least 1");
+  c.static_overlap = m.positive("static_overlap", c.static_overlap);
+  if (c.static_overlap > 1.0)
+    throw ConfigError(m.where("static_overlap") + ": a share, at most 1");
+  ShortTermStaticMapConfig& t = c.short_term;
+  t.voxel_size = cellSize(m, "voxel_size", t.voxel_size);
+  t.lifetime_seconds = m.positive("lifetime_seconds", t.lifetime_seconds);
+  t.min_points = m.integer("min_points", t.min_points, 1, 100000);
+  t.min_scans = m.integer("min_scans", t.min_scans, 1, 64);  // a 64-bit mask of scans
+  t.max_range = m.positive("max_range", t.max_range);
+  const long long max_voxels =
+      m.get<long long>("max_voxels", static_cast<long long>(t.max_voxels));
+  if (max_voxels < 1)
+    throw ConfigError(m.where("max_voxels") + ": must be an integer >= 1 (got " +
+                      std::to_string(max_voxels) + ")");
+  t.max_voxels = static_cast<size_t>(max_voxels);
+  m.finish();
+}
+
+void readStaticMap(StrictMap m, StaticMapConfig& c) {
+  c.resolution = m.positive("resolution", c.resolution);
+  if (c.resolution > 0.05 || c.resolution < 0.005)
+    throw ConfigError(m.where("resolution") +
+                      ": must be in [0.005, 0.05] m (the map stays at point level)");
+  c.removal_voxel = m.positive("removal_voxel", c.removal_voxel);
+  const double ratio = c.removal_voxel / c.resolution;
+  if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 0.5 || ratio > 4.5)
+    throw ConfigError(m.where("removal_voxel") + ": must be 1, 2, 3 or 4 times resolution (got " +
+                      std::to_string(c.removal_voxel) + " m)");
+  const long long max_points =
+      m.get<long long>("max_points", static_cast<long long>(c.max_points));
+  if (max_points < 1)
+    throw ConfigError(m.where("max_points") + ": must be an integer >= 1 (got " +
+                      std::to_string(max_points) + ")");
+  c.max_points = static_cast<size_t>(max_points);
+  m.finish();
+}
+
 }  // namespace
 
 DynamicMode parseDynamicMode(const std::string& text, const std::string& where) {
@@ -240,6 +289,8 @@ RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin
     readRegistration(top.child("registration"), config.lio);
     readMap(top.child("map"), config.lio.map);
     readDynamic(top.child("dynamic"), config.lio.dynamic);
+    readConsistency(top.child("consistency"), config.lio.mapping.consistency);
+    readStaticMap(top.child("static_map"), config.lio.mapping.map);
     top.finish();
   } catch (const ConfigError& e) {
     throw ConfigError(origin + ": " + e.what());

@@ -74,6 +74,15 @@ std::string summaryJson(const RunSummary& s) {
                  {"UNRELIABLE", s.label_counts[kUnreliable]},
                  {"FILTERED", s.label_counts[kFiltered]}};
   // Wall-clock figures: the only part of the outputs that changes between identical runs.
+  const StaticMapSummary& m = s.static_map;
+  j["static_map"] = {{"written", m.written},
+                     {"points", m.points},
+                     {"version", m.version},
+                     {"deltas", m.deltas},
+                     {"added_points", m.added_points},
+                     {"removed_regions", m.removed_regions},
+                     {"refused_points", m.refused_points},
+                     {"replica_identical", m.replica_identical}};
   json timing;
   timing["wall_time_s"] = s.wall_seconds;
   timing["ms_per_scan"] = {{"total", statsJson(s.stages.total)},

@@ -51,6 +51,7 @@ class Session {
     progress_.finish();
     for (const ScanResult& r : lio_.flush()) onResult(r);
     outputs_.finish();
+    outputs_.writeStaticMap(lio_.staticMap());
     if (auto check = accel_.finish()) onAccelCheck(*check);
     if (auto line = decode_log_.finish()) warn("point cloud decode errors: " + *line);
     for (const std::string& p : outputs_.problems()) warn(p);

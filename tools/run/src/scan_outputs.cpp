@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "stlio/io/pcd.hpp"
 #include "stlio/run/label_cloud.hpp"
 #include "stlio/run/odometry_output.hpp"
 
@@ -12,7 +13,8 @@ ScanOutputs::ScanOutputs(OutputFolder& folder, const OutputConfig& frames, RunSu
       summary_(summary),
       bag_(folder.partPath("outputs.bag")),
       timing_(folder.partPath("timing.csv")),
-      trajectory_path_(folder.partPath("trajectory.tum")) {}
+      trajectory_path_(folder.partPath("trajectory.tum")),
+      map_path_(folder.partPath("static_map.pcd")) {}
 
 void ScanOutputs::addInput(io::PointCloud2Message label_cloud, bool decoded) {
   pending_.push_back({std::move(label_cloud), decoded});
@@ -73,10 +75,47 @@ void ScanOutputs::addResult(const ScanResult& result) {
     const io::OdometryMessage odom = toOdometry(result, frames_);
     bag_.write(kOdometryTopic, odom.header.stamp_ns, odom);
     poses_.push_back(toStampedPose(result));
+    applyDelta(result.map_delta);
   } else {
     ++summary_.scans_without_pose;
   }
   flushUndecodedFront();
+}
+
+void ScanOutputs::applyDelta(const MapDelta& delta) {
+  StaticMapSummary& m = summary_.static_map;
+  m.added_points += delta.added.size();
+  m.removed_regions += delta.removed.size();
+  if (replica_broken_) return;
+  try {
+    replica_.apply(delta);
+    ++m.deltas;
+  } catch (const std::runtime_error& e) {
+    replica_broken_ = true;  // a core bug: reported, the saved map is still the core's
+    problems_.push_back(std::string("static map deltas do not chain: ") + e.what());
+  }
+}
+
+void ScanOutputs::writeStaticMap(const StaticMap& map) {
+  const MapSnapshot saved = map.snapshot();
+  std::vector<io::PcdPoint> points(saved.points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    points[i] = {saved.points[i].x(), saved.points[i].y(), saved.points[i].z(), 0.f};
+  io::writePcd(map_path_, points);
+  StaticMapSummary& m = summary_.static_map;
+  m.written = true;
+  m.points = saved.points.size();
+  m.version = saved.version;
+  m.refused_points = map.refusedPoints();
+  const MapSnapshot rebuilt = replica_.snapshot();
+  m.replica_identical = !replica_broken_ && rebuilt.version == saved.version &&
+                        rebuilt.points == saved.points;
+  if (!m.replica_identical)
+    problems_.push_back("the static map rebuilt from the deltas differs from the saved one (" +
+                        std::to_string(rebuilt.points.size()) + " vs " +
+                        std::to_string(saved.points.size()) + " points, version " +
+                        std::to_string(rebuilt.version) + " vs " +
+                        std::to_string(saved.version) + ")");
 }
 
 void ScanOutputs::finish() {

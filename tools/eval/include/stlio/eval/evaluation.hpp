@@ -28,6 +28,10 @@ struct EvaluationRequest {
   TrajectoryOptions trajectory;
   LabelFileOptions labels;
   double map_radius = 0.05;
+  // The runner's map is in its odometry frame (origin at the first body pose); the ground truth
+  // in the simulator's world. true: the map is moved by the trajectory's alignment (est -> gt)
+  // when the trajectory section succeeded, as the ATE is.
+  bool map_align = true;
 };
 
 // Rules: a section any of whose files was given explicitly is requested: its files must exist

@@ -11,6 +11,7 @@ namespace stlio::eval {
 
 struct MapMetrics {
   double radius = 0.0;
+  bool aligned = false;  // the output was moved by the trajectory alignment first
   size_t output_points = 0;
   size_t gt_points = 0;
   size_t gt_non_finite = 0;  // skipped

@@ -18,6 +18,18 @@ struct StageSamples {  // per processed scan, ms
   void add(const StageTimes& t);
 };
 
+// The static map at the end of the run, and whether the deltas alone rebuilt it exactly.
+struct StaticMapSummary {
+  bool written = false;         // static_map.pcd
+  uint64_t points = 0;          // in the saved map
+  uint64_t version = 0;         // of the saved map (one per scan with a pose)
+  uint64_t deltas = 0;          // deltas applied to the replica
+  uint64_t added_points = 0;    // over all deltas
+  uint64_t removed_regions = 0;  // over all deltas
+  uint64_t refused_points = 0;  // at the map's cap
+  bool replica_identical = false;  // the map rebuilt from the deltas equals the saved one
+};
+
 struct RunSummary {
   std::string bag;
   std::string config_path;
@@ -36,6 +48,7 @@ struct RunSummary {
   LioState final_state = LioState::kInitialising;
   std::string last_message;                // the estimator's last non-empty ScanResult::message
   std::array<uint64_t, 4> label_counts{};  // STATIC, DYNAMIC, UNRELIABLE, FILTERED
+  StaticMapSummary static_map;
   std::vector<std::string> warnings;
   std::string error;  // why the run failed (empty: success)
 };

@@ -33,6 +33,9 @@ class ScanOutputs {
   void addResult(const ScanResult& result);
   // Writes what is still queued (no result will come) and closes the files (still .part).
   void finish();
+  // Writes static_map.pcd (.part) from the estimator's final map and compares it with the map
+  // rebuilt from the results' deltas alone (summary.static_map.replica_identical).
+  void writeStaticMap(const StaticMap& map);
   // Set when a result could not be paired with an input scan by stamp (a core bug).
   const std::vector<std::string>& problems() const { return problems_; }
 
@@ -44,6 +47,7 @@ class ScanOutputs {
   void writeLabels(const io::PointCloud2Message& cloud);
   void writeUnprocessed(const Pending& pending);
   void flushUndecodedFront();
+  void applyDelta(const MapDelta& delta);
 
   OutputConfig frames_;
   RunSummary& summary_;
@@ -51,6 +55,9 @@ class ScanOutputs {
   io::BagWriter bag_;
   TimingCsv timing_;
   std::string trajectory_path_;
+  std::string map_path_;
+  StaticMapReplica replica_;  // what a consumer of the deltas holds
+  bool replica_broken_ = false;
   std::vector<io::StampedPose> poses_;
   std::vector<std::string> problems_;
 };
