@@ -21,6 +21,10 @@ add_library(stlio_core STATIC
   src/scan_consensus.cpp
   src/temporal_moment_grid.cpp
   src/dbscan.cpp
+  src/dynamic_detector.cpp
+  src/pose_track.cpp
+  src/range_mask.cpp
+  src/posed_mapping.cpp
   src/short_term_static_map.cpp
   src/static_map.cpp
   src/label_upsampling.cpp

@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 
-#include <tbb/parallel_for.h>
 
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/iekf_update.hpp"
 #include "stlio/core/imu_propagation.hpp"
 #include "stlio/core/point_noise.hpp"
+#include "stlio/core/range_mask.hpp"
 #include "stlio/core/undistort.hpp"
 #include "stlio/core/voxel_downsample.hpp"
 
@@ -34,20 +33,6 @@ Matrix18d initialCovariance() {
 
 }  // namespace
 
-const char* toString(DynamicMode mode) {
-  switch (mode) {
-    case DynamicMode::kOff:
-      return "off";
-    case DynamicMode::kSequential:
-      return "sequential";
-    case DynamicMode::kJoint:
-      return "joint";
-  }
-  return "?";
-}
-
-const char* toString(Neighbourhood n) { return n == Neighbourhood::kCells ? "cells" : "nearest"; }
-
 const char* toString(LioState state) {
   switch (state) {
     case LioState::kInitialising:
@@ -64,11 +49,7 @@ struct Lio::Impl {
   LioConfig config;
   ImuNoise noise;
   VoxelMap map;
-  // M_t, as points (nearest) or as per-cell moments (cells): only the configured one is fed.
-  TemporalWindowMap window;
-  std::vector<TemporalMomentGrid> grids;  // finest first
-  std::vector<const TemporalMomentGrid*> grid_levels;
-  StabilityClassifier classifier;
+  DynamicDetector detector;  // M_t and the 4-D stability classification
   VoxelDownsampler downsampler;
   StaticMapping mapping;  // SCC, M_scc and the static map
   FilterState state;
@@ -76,17 +57,12 @@ struct Lio::Impl {
   std::deque<ImuSample> imu;  // front: the last sample at or before state.time once initialised
   std::deque<Scan> scans;
   uint64_t ignored_imu = 0;
-  double last_frame_time = -std::numeric_limits<double>::infinity();  // of M_t
 
   explicit Impl(const LioConfig& c)
       : config(c),
         map(c.map),
-        window(c.dynamic.window),
-        classifier(c.dynamic.stability),
+        detector(c.dynamic),
         mapping(c.mapping) {
-    for (double cell : c.dynamic.grid_cells)
-      grids.emplace_back(TemporalMomentGridConfig{c.dynamic.window.window_seconds, cell});
-    for (const TemporalMomentGrid& g : grids) grid_levels.push_back(&g);
     noise.gyro = c.gyro_noise;
     noise.accel = c.accel_noise;
     noise.gyro_bias_walk = c.gyro_bias_walk;
@@ -98,19 +74,6 @@ struct Lio::Impl {
     double needed = scans.front().end_time;
     if (!initialised) needed = std::max(needed, imu.front().time + config.init.window);
     return imu.back().time >= needed;
-  }
-
-  // Points of the scan inside [min_range, max_range]; the rest are FILTERED.
-  std::vector<uint8_t> rangeMask(const Scan& scan) const {
-    std::vector<uint8_t> mask(scan.points.size(), 0);
-    const double lo2 = config.min_range * config.min_range;
-    const double hi2 = config.max_range * config.max_range;
-    for (size_t i = 0; i < scan.points.size(); ++i) {
-      const ScanPoint& p = scan.points[i];
-      const double r2 = double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z;
-      mask[i] = r2 >= lo2 && r2 <= hi2;
-    }
-    return mask;
   }
 
   bool initialise(ScanResult& result) {
@@ -201,7 +164,7 @@ struct Lio::Impl {
     result.times.undistort = msSince(t0);
 
     t0 = Clock::now();
-    const std::vector<uint8_t> in_range = rangeMask(scan);
+    const std::vector<uint8_t> in_range = rangeMask(scan, config.min_range, config.max_range);
     const Downsampled ds = downsampler.run(body, config.downsample_voxel, &in_range);
     const std::vector<RegistrationPoint> reg = registrationPoints(scan, body, ds.kept);
     result.downsampled_points = static_cast<int>(reg.size());
@@ -210,26 +173,20 @@ struct Lio::Impl {
     const DynamicConfig& dyn = config.dynamic;
     const bool dynamic = dyn.mode != DynamicMode::kOff;
     double stability_ms = 0;
-    std::vector<double> point_times;
     if (dynamic) {
       t0 = Clock::now();
-      window.expire(scan.end_time);
-      tbb::parallel_for(size_t{0}, grids.size(), [&](size_t g) { grids[g].expire(scan.end_time); });
       std::vector<Eigen::Vector3d> reg_body(reg.size());
-      point_times.resize(reg.size());
+      std::vector<double> point_times(reg.size());
       for (size_t k = 0; k < reg.size(); ++k) {
         reg_body[k] = reg[k].body;
         point_times[k] = scan.start_time + scan.points[ds.kept[k]].time;
       }
-      classifier.reset(std::move(reg_body), point_times);
+      detector.begin(scan.end_time, std::move(reg_body), std::move(point_times));
       stability_ms += msSince(t0);
     }
     const auto classifyAt = [&](const Eigen::Isometry3d& pose) {
       const auto t = Clock::now();
-      if (dyn.neighbourhood == Neighbourhood::kCells)
-        classifier.classify(grid_levels, pose);
-      else
-        classifier.classify(window, pose);
+      detector.classify(pose);
       stability_ms += msSince(t);
     };
     // Which points give residuals: all in mode off; else the stable ones (and the unreliable
@@ -240,7 +197,7 @@ struct Lio::Impl {
         const bool joint = dyn.mode == DynamicMode::kJoint;
         if (it == 0 || (joint && (dyn.classify_iterations <= 0 || it < dyn.classify_iterations)))
           classifyAt(pose);
-        const std::vector<Stability>& st = classifier.stability();
+        const std::vector<Stability>& st = detector.stability();
         for (size_t i = 0; i < st.size(); ++i)
           use[i] = st[i] == Stability::kStable ||
                    (st[i] == Stability::kUnreliable && dyn.register_unreliable);
@@ -279,40 +236,30 @@ struct Lio::Impl {
     // registration used (sequential); without a registration, the pose is the prior.
     if (dynamic && (!registered || dyn.mode == DynamicMode::kJoint)) classifyAt(pose);
     result.times.stability = stability_ms;
-    if (dynamic) result.stability = classifier.counts();
+    if (dynamic) result.stability = detector.counts();
 
     t0 = Clock::now();
     const std::vector<PointWithCov> world = worldPoints(reg);
     if (!dynamic) {
       map.insert(world);
     } else {
-      const std::vector<Stability>& st = classifier.stability();
+      const std::vector<Stability>& st = detector.stability();
       std::vector<PointWithCov> keep;
       keep.reserve(world.size());
       for (size_t i = 0; i < world.size(); ++i)
         if (st[i] == Stability::kStable || (st[i] == Stability::kUnreliable && dyn.map_unreliable))
           keep.push_back(world[i]);
       map.insert(keep);
-      // M_t takes the whole scan, moving points included: they are what motion is seen by.
       std::vector<Eigen::Vector3d> world_points(world.size());
       for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
-      // A scan ending before the last one (clock jitter, reordered input) must not break the
-      // window's time order: its frame is filed at the newest time, its points keep their own.
-      const double frame_time = std::max(scan.end_time, last_frame_time);
-      last_frame_time = frame_time;
-      if (dyn.neighbourhood == Neighbourhood::kCells) {
-        tbb::parallel_for(size_t{0}, grids.size(), [&](size_t g) {
-          grids[g].insertFrame(frame_time, world_points, point_times);
-        });
-      } else
-        window.insertFrame(frame_time, world_points, point_times);
+      detector.commit(world_points);
     }
     result.times.map_update = msSince(t0);
 
     t0 = Clock::now();
     StaticMappingOutput mapped =
         mapping.process(scan.end_time, pose, body, ds, config.downsample_voxel,
-                        dynamic ? &classifier.stability() : nullptr);
+                        dynamic ? &detector.stability() : nullptr);
     for (size_t i = 0; i < scan.points.size(); ++i)
       result.labels[scan.points[i].index] = mapped.labels[i];
     result.map_delta = std::move(mapped.delta);

@@ -18,6 +18,8 @@ add_library(stlio_run STATIC
   src/accel_unit_watch.cpp
   src/scan_outputs.cpp
   src/runner.cpp
+  src/scan_processor.cpp
+  src/benchmark_frames.cpp
 )
 target_include_directories(stlio_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

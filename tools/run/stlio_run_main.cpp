@@ -15,7 +15,11 @@ constexpr int kUsage = 2;
 const char* const kDescription =
     "stlio-run: LiDAR-inertial odometry of a ROS 1 bag, offline.\n"
     "  stlio-run BAG --config FILE --out DIR [--imu-topic T] [--points-topic T]\n"
-    "            [--dynamic-mode off|sequential|joint] [--quiet]\n"
+    "            [--dynamic-mode off|sequential|joint] [--poses GT.tum] [--quiet]\n"
+    "  stlio-run FRAMES_DIR --config FILE --out DIR [--frame-period S]\n"
+    "With --poses (or a folder of benchmark frames, pcd/NNNNNN.pcd in the world frame with the\n"
+    "sensor pose in VIEWPOINT), the given poses replace the estimator: no IMU, no registration;\n"
+    "the dynamic detection and the static map run as usual (the mapping benchmark).\n"
     "Reads the IMU and point-cloud topics in bag time order, runs the estimator as it would run\n"
     "live, and writes DIR (created if missing):\n"
     "  trajectory.tum  one line per scan with a pose: t x y z qx qy qz qw, body (IMU) pose in\n"
@@ -24,6 +28,7 @@ const char* const kDescription =
     "                  frame of the input, its points in input order (x y z float32, label uint8:\n"
     "                  0 STATIC 1 DYNAMIC 2 UNRELIABLE 3 FILTERED); /stlio/odometry:\n"
     "                  nav_msgs/Odometry per scan with a pose\n"
+    "  static_map.pcd  the static map (world frame, point level): the benchmark's cleaned map\n"
     "  timing.csv      per scan: ms per estimator stage and counters\n"
     "  summary.json    counts, topics, effective config, timing statistics, errors\n"
     "Files are written as NAME.part and renamed when complete. trajectory.tum and outputs.bag\n"
@@ -40,7 +45,9 @@ int main(int argc, char** argv) {
   CLI::App app{kDescription};
   stlio::run::RunOptions options;
   bool quiet = false;
-  app.add_option("BAG", options.bag, "input ROS 1 bag (sensor_msgs/Imu + point clouds)")
+  app.add_option("BAG", options.bag,
+                 "input ROS 1 bag (sensor_msgs/Imu + point clouds), or a folder of benchmark "
+                 "frames (FOLDER/pcd/*.pcd or FOLDER/*.pcd, taken in name order)")
       ->required();
   app.add_option("--config", options.config_path,
                  "sensor config YAML (config/sensors/*.yaml; keys in config/sensors/README.md)")
@@ -55,6 +62,14 @@ int main(int argc, char** argv) {
                  "off, sequential or joint: how moving objects are kept out of the registration; "
                  "overrides dynamic.mode")
       ->check(CLI::IsMember({"off", "sequential", "joint"}));
+  app.add_option("--poses", options.poses_path,
+                 "TUM file (t x y z qx qy qz qw) of body (IMU) poses in the world, e.g. the "
+                 "simulator's gt.tum: used instead of the estimator, interpolated at every point's "
+                 "time; scans it does not cover get no pose (all FILTERED)");
+  app.add_option("--frame-period", options.frame_period,
+                 "s between benchmark frames (frame i is stamped 1 + i x period s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--quiet,-q", quiet,
                "no progress bar, no notes and no closing line; warnings and errors still go to "
                "stderr (the bar is drawn only when stderr is a terminal)");

@@ -55,6 +55,8 @@ std::string summaryJson(const RunSummary& s) {
   j["status"] = s.error.empty() ? "ok" : "error";
   j["error"] = s.error;
   j["input_bag"] = s.bag;
+  j["input_kind"] = s.input_kind;
+  j["poses_file"] = s.poses_file;
   j["config_file"] = s.config_path;
   j["topics"] = {{"imu", s.topics.imu},
                  {"points", s.topics.points},

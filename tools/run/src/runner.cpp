@@ -7,11 +7,14 @@
 
 #include "stlio/io/bag.hpp"
 #include "stlio/io/imu_convert.hpp"
+#include "stlio/io/tum.hpp"
 #include "stlio/run/accel_unit_watch.hpp"
+#include "stlio/run/benchmark_frames.hpp"
 #include "stlio/run/error_log.hpp"
 #include "stlio/run/label_cloud.hpp"
 #include "stlio/run/output_folder.hpp"
 #include "stlio/run/progress_bar.hpp"
+#include "stlio/run/scan_processor.hpp"
 #include "stlio/run/scan_outputs.hpp"
 #include "stlio/run/topic_selection.hpp"
 
@@ -21,10 +24,11 @@ namespace {
 // The state of one run while the bag streams through it.
 class Session {
  public:
-  Session(const RunOptions& options, RunSummary& summary, OutputFolder& folder, uint64_t messages)
+  Session(const RunOptions& options, RunSummary& summary, OutputFolder& folder, uint64_t messages,
+          ScanProcessor::Source source, std::optional<PoseTrack> poses = {})
       : options_(options),
         summary_(summary),
-        lio_(summary.config.lio),
+        processor_(summary.config.lio, source, std::move(poses)),
         outputs_(folder, summary.config.output, summary),
         accel_(summary.config.input.accel_unit, summary.config.lio.init.window),
         progress_(options.progress ? stderr : nullptr, messages) {}
@@ -49,12 +53,21 @@ class Session {
 
   void finish() {
     progress_.finish();
-    for (const ScanResult& r : lio_.flush()) onResult(r);
+    for (const ScanResult& r : processor_.flush()) onResult(r);
     outputs_.finish();
-    outputs_.writeStaticMap(lio_.staticMap());
+    outputs_.writeStaticMap(processor_.staticMap());
     if (auto check = accel_.finish()) onAccelCheck(*check);
     if (auto line = decode_log_.finish()) warn("point cloud decode errors: " + *line);
     for (const std::string& p : outputs_.problems()) warn(p);
+  }
+
+  // A benchmark frame: its pose is the VIEWPOINT (the sensor's), moved to the body frame.
+  void onFrame(BenchmarkFrame frame) {
+    ++summary_.scans_in;
+    outputs_.addInput(std::move(frame.label_cloud), true);
+    processor_.addFrame(frame.scan,
+                        frame.world_T_sensor * summary_.config.lio.body_T_lidar.inverse());
+    drain();
   }
 
  private:
@@ -75,7 +88,7 @@ class Session {
     ++summary_.imu_samples;
     if (auto check = accel_.add(io::toImuSample(m, AccelUnit::kMetersPerSecondSquared)))
       onAccelCheck(*check);
-    lio_.addImu(io::toImuSample(m, summary_.config.input.accel_unit));
+    processor_.addImu(io::toImuSample(m, summary_.config.input.accel_unit));
     drain();
   }
 
@@ -85,7 +98,7 @@ class Session {
     try {
       Scan scan = decode();
       outputs_.addInput(std::move(label_cloud), true);
-      lio_.addScan(std::move(scan));
+      processor_.addScan(std::move(scan));
     } catch (const io::DecodeError& e) {
       ++summary_.decode_errors;
       outputs_.addInput(std::move(label_cloud), false);
@@ -96,7 +109,7 @@ class Session {
   }
 
   void drain() {
-    while (lio_.ready()) onResult(lio_.processNext());
+    for (const ScanResult& r : processor_.takeReady()) onResult(r);
     ++messages_done_;
     progress_.update(messages_done_, summary_.scans_in);
   }
@@ -124,7 +137,7 @@ class Session {
 
   const RunOptions& options_;
   RunSummary& summary_;
-  Lio lio_;
+  ScanProcessor processor_;
   ScanOutputs outputs_;
   AccelUnitWatch accel_;
   ProgressBar progress_;
@@ -135,6 +148,10 @@ class Session {
 
 std::string failureOf(const RunSummary& s) {
   if (s.scans_in == 0) return "no point clouds on " + s.topics.points;
+  if (s.scans_with_pose == 0 && !s.poses_file.empty())
+    return "the poses of " + s.poses_file + " cover none of the " +
+           std::to_string(s.scans_in) + " scans" +
+           (s.last_message.empty() ? std::string() : ": " + s.last_message);
   if (s.scans_with_pose == 0) {
     if (s.decode_errors == s.scans_in)
       return "none of the " + std::to_string(s.scans_in) + " point clouds could be decoded";
@@ -153,6 +170,59 @@ void writeText(const std::string& path, const std::string& text) {
   if (!out) throw OutputError("cannot write '" + path + "'");
 }
 
+PoseTrack loadPoses(const std::string& path) {
+  std::vector<StampedBodyPose> poses;
+  try {
+    for (const io::StampedPose& p : io::readTum(path)) {
+      StampedBodyPose& b = poses.emplace_back();
+      b.time = p.time;
+      b.world_T_body.linear() = p.orientation.normalized().toRotationMatrix();
+      b.world_T_body.translation() = p.position;
+    }
+    return PoseTrack(std::move(poses));
+  } catch (const std::exception& e) {
+    throw RunError("--poses " + path + ": " + e.what());
+  }
+}
+
+void finishSummary(RunSummary& summary, OutputFolder& folder,
+                   std::chrono::steady_clock::time_point start) {
+  summary.error = failureOf(summary);
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  writeText(folder.partPath("summary.json"), summaryJson(summary));
+  folder.commit();
+}
+
+RunSummary runFrames(const RunOptions& options, RunSummary summary,
+                     std::chrono::steady_clock::time_point start) {
+  if (!options.poses_path.empty())
+    throw RunError("--poses is for bags: benchmark frames carry their poses (VIEWPOINT)");
+  std::vector<std::string> frames;
+  try {
+    frames = listBenchmarkFrames(options.bag);
+  } catch (const std::runtime_error& e) {
+    throw RunError(e.what());
+  }
+  summary.input_kind = "benchmark_frames";
+  summary.topics.points = options.bag;
+  OutputFolder folder(options.out_dir);
+  {
+    Session session(options, summary, folder, frames.size(),
+                    ScanProcessor::Source::kFramePoses);
+    for (size_t i = 0; i < frames.size(); ++i) {
+      try {
+        session.onFrame(readBenchmarkFrame(frames[i], i, options.frame_period));
+      } catch (const std::runtime_error& e) {
+        throw RunError(e.what());  // a broken frame: the sequence cannot be trusted
+      }
+    }
+    session.finish();
+  }
+  finishSummary(summary, folder, start);
+  return summary;
+}
+
 }  // namespace
 
 RunSummary runBag(const RunOptions& options) {
@@ -163,10 +233,15 @@ RunSummary runBag(const RunOptions& options) {
   summary.config = loadRunConfig(options.config_path);
   if (!options.dynamic_mode.empty())
     summary.config.lio.dynamic.mode = parseDynamicMode(options.dynamic_mode, "--dynamic-mode");
+  summary.poses_file = options.poses_path;
+  if (!(options.frame_period > 0)) throw RunError("--frame-period must be positive");
 
   std::error_code ec;
+  if (std::filesystem::is_directory(options.bag, ec)) return runFrames(options, summary, start);
   if (!std::filesystem::is_regular_file(options.bag, ec))
-    throw RunError("no such bag file: '" + options.bag + "'");
+    throw RunError("no such bag file or frame folder: '" + options.bag + "'");
+  std::optional<PoseTrack> poses;
+  if (!options.poses_path.empty()) poses = loadPoses(options.poses_path);
   const io::BagReader bag(options.bag);
   const InputConfig& in = summary.config.input;
   summary.topics =
@@ -178,15 +253,13 @@ RunSummary runBag(const RunOptions& options) {
   OutputFolder folder(options.out_dir);
   {
     Session session(options, summary, folder,
-                    summary.topics.imu_messages + summary.topics.points_messages);
+                    summary.topics.imu_messages + summary.topics.points_messages,
+                    poses ? ScanProcessor::Source::kGivenPoses : ScanProcessor::Source::kEstimator,
+                    std::move(poses));
     bag.read({summary.topics.imu, summary.topics.points}, session.handlers());
     session.finish();
   }
-  summary.error = failureOf(summary);
-  summary.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  writeText(folder.partPath("summary.json"), summaryJson(summary));
-  folder.commit();
+  finishSummary(summary, folder, start);
   return summary;
 }
 

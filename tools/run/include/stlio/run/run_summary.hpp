@@ -33,6 +33,8 @@ struct StaticMapSummary {
 struct RunSummary {
   std::string bag;
   std::string config_path;
+  std::string input_kind = "bag";  // or "benchmark_frames" (a folder of pcd/ frames)
+  std::string poses_file;          // --poses: the given poses replaced the estimator
   RunConfig config;
   SelectedTopics topics;
   uint64_t scans_in = 0;         // point-cloud messages read

@@ -25,6 +25,8 @@ struct RunOptions {
   std::string imu_topic;        // overrides input.imu_topic when not empty
   std::string points_topic;     // overrides input.points_topic when not empty
   std::string dynamic_mode;     // overrides dynamic.mode when not empty: off, sequential, joint
+  std::string poses_path;       // TUM file of body poses: used instead of the estimator
+  double frame_period = 0.1;    // s between benchmark frames (a folder input)
   bool progress = false;        // draw a progress bar on stderr
   bool quiet = false;           // warnings only, no notes
   std::ostream* log = nullptr;  // warnings and notes, one per line; nullptr: silent

@@ -1,0 +1,104 @@
+#include "stlio/core/posed_mapping.hpp"
+
+#include <chrono>
+
+#include "stlio/core/range_mask.hpp"
+#include "stlio/core/voxel_downsample.hpp"
+
+namespace stlio {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+struct PosedMapping::Impl {
+  LioConfig config;
+  DynamicDetector detector;
+  VoxelDownsampler downsampler;
+  StaticMapping mapping;
+
+  explicit Impl(const LioConfig& c) : config(c), detector(c.dynamic), mapping(c.mapping) {}
+
+  ScanResult process(const Scan& scan, const PoseTrack& track) {
+    ScanResult result;
+    result.header_stamp_ns = scan.header_stamp_ns;
+    result.time = scan.end_time;
+    result.labels.assign(scan.input_point_count, kFiltered);
+    const std::optional<Eigen::Isometry3d> end_pose = track.at(scan.end_time);
+    const std::optional<Eigen::Isometry3d> start_pose = track.at(scan.start_time);
+    if (!end_pose || !start_pose) {
+      result.message = "the given poses (" + std::to_string(track.begin()) + " .. " +
+                       std::to_string(track.end()) + " s) do not cover the scan (" +
+                       std::to_string(scan.start_time) + " .. " + std::to_string(scan.end_time) +
+                       " s)";
+      return result;
+    }
+    result.state = LioState::kTracking;
+
+    // Each point moved to the body frame at scan end with the pose at its own time.
+    auto t0 = Clock::now();
+    const Eigen::Isometry3d end_T_world = end_pose->inverse();
+    std::vector<Eigen::Vector3d> body(scan.points.size());
+    for (size_t i = 0; i < scan.points.size(); ++i) {
+      const ScanPoint& p = scan.points[i];
+      const Eigen::Isometry3d world_T_body = *track.at(scan.start_time + p.time);
+      body[i] = end_T_world * (world_T_body * (config.body_T_lidar * Eigen::Vector3d(p.x, p.y, p.z)));
+    }
+    result.times.undistort = msSince(t0);
+
+    t0 = Clock::now();
+    const std::vector<uint8_t> in_range = rangeMask(scan, config.min_range, config.max_range);
+    const Downsampled ds = downsampler.run(body, config.downsample_voxel, &in_range);
+    result.downsampled_points = static_cast<int>(ds.kept.size());
+    result.times.downsample = msSince(t0);
+
+    const bool dynamic = config.dynamic.mode != DynamicMode::kOff;
+    if (dynamic) {
+      t0 = Clock::now();
+      std::vector<Eigen::Vector3d> ds_body(ds.kept.size());
+      std::vector<double> times(ds.kept.size());
+      for (size_t k = 0; k < ds.kept.size(); ++k) {
+        ds_body[k] = body[ds.kept[k]];
+        times[k] = scan.start_time + scan.points[ds.kept[k]].time;
+      }
+      detector.begin(scan.end_time, std::move(ds_body), std::move(times));
+      detector.classify(*end_pose);
+      result.stability = detector.counts();
+      result.times.stability = msSince(t0);
+      t0 = Clock::now();
+      std::vector<Eigen::Vector3d> world(ds.kept.size());
+      for (size_t k = 0; k < ds.kept.size(); ++k) world[k] = *end_pose * body[ds.kept[k]];
+      detector.commit(world);
+      result.times.map_update = msSince(t0);
+    }
+
+    t0 = Clock::now();
+    StaticMappingOutput mapped =
+        mapping.process(scan.end_time, *end_pose, body, ds, config.downsample_voxel,
+                        dynamic ? &detector.stability() : nullptr);
+    for (size_t i = 0; i < scan.points.size(); ++i)
+      result.labels[scan.points[i].index] = mapped.labels[i];
+    result.map_delta = std::move(mapped.delta);
+    result.mapping = mapped.counts;
+    result.times.mapping = msSince(t0);
+    result.has_pose = true;
+    result.world_T_body = *end_pose;
+    result.pose_cov.setZero();  // given, not estimated
+    return result;
+  }
+};
+
+PosedMapping::PosedMapping(const LioConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+PosedMapping::~PosedMapping() = default;
+
+ScanResult PosedMapping::process(const Scan& scan, const PoseTrack& track) {
+  return impl_->process(scan, track);
+}
+
+const StaticMap& PosedMapping::staticMap() const { return impl_->mapping.map(); }
+
+}  // namespace stlio
