@@ -12,6 +12,7 @@ stlio_add_test(test_run
     test_cli.cpp
     test_reporting.cpp
     test_dynamic_drag.cpp
+    test_given_poses.cpp
     ../eval/run_program.cpp
   LIBS stlio_run stlio_sim stlio_io stlio_eval_metrics yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(test_run PRIVATE STLIO_RUN_PROGRAM="$<TARGET_FILE:stlio-run>")

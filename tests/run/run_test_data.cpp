@@ -17,13 +17,13 @@ namespace stlio::run::test {
 namespace {
 
 std::string simulateFile(const std::string& dir, const std::string& name, const std::string& model,
-                         double duration) {
+                         double duration, bool frames = false) {
   const fs::path scenario = fs::path(STLIO_SOURCE_DIR) / "config/scenarios" / (name + ".yaml");
   sim::Scenario sc = sim::parseScenario(slurp(scenario.string()), scenario.string(), model);
   sc.duration = duration;
   sim::SimOptions options;
   options.out_dir = (fs::path(dir) / "sim").string();
-  options.benchmark_frames = false;
+  options.benchmark_frames = frames;
   fs::remove_all(dir);
   sim::runSimulation(sc, options);
   return (fs::path(options.out_dir) / "data.bag").string();
@@ -33,6 +33,10 @@ std::string simulateFile(const std::string& dir, const std::string& name, const 
 
 std::string simulate(const std::string& dir, const std::string& model, double duration) {
   return simulateFile(dir, "street_walk", model, duration);
+}
+
+std::string simulateWithFrames(const std::string& dir, const std::string& model, double duration) {
+  return simulateFile(dir, "street_walk", model, duration, true);
 }
 
 std::string simulateScenario(const std::string& dir, const std::string& name, double duration) {

@@ -13,6 +13,8 @@ namespace stlio::run::test {
 // Simulates config/scenarios/street_walk.yaml (2 s stationary start) for `duration` s with the
 // given sensor model into DIR/sim and returns DIR/sim/data.bag.
 std::string simulate(const std::string& dir, const std::string& model, double duration);
+// The same, also writing the benchmark frames (DIR/sim/pcd/, DIR/sim/gt_cloud.pcd).
+std::string simulateWithFrames(const std::string& dir, const std::string& model, double duration);
 // The same for config/scenarios/NAME.yaml with its own sensor.
 std::string simulateScenario(const std::string& dir, const std::string& name, double duration);
 

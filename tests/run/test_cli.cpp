@@ -29,8 +29,9 @@ TEST_CASE("stlio-run --help documents every option") {
   const ProgramResult r = stlioRun({"--help"}, work);
   CHECK(r.exit_code == 0);
   for (const char* option :
-       {"BAG", "--config", "--out", "--imu-topic", "--points-topic", "--quiet", "trajectory.tum",
-        "outputs.bag", "timing.csv", "summary.json", "Exit status"})
+       {"BAG", "--config", "--out", "--imu-topic", "--points-topic", "--poses", "--frame-period",
+        "--quiet", "trajectory.tum", "outputs.bag", "static_map.pcd", "timing.csv",
+        "summary.json", "Exit status"})
     CHECK_THAT(r.out, Catch::Contains(option));
 }
 

@@ -35,7 +35,8 @@ bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // Checks one run folder against its input; returns the number of labels messages.
 void checkFolder(const std::string& input_bag, const fs::path& out, const run::RunSummary& s) {
-  for (const char* f : {"trajectory.tum", "outputs.bag", "timing.csv", "summary.json"})
+  for (const char* f :
+       {"trajectory.tum", "outputs.bag", "static_map.pcd", "timing.csv", "summary.json"})
     CHECK(fs::is_regular_file(out / f));
   for (const auto& entry : fs::directory_iterator(out)) CHECK(entry.path().extension() != ".part");
 
