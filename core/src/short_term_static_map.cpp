@@ -30,7 +30,7 @@ struct ShortTermStaticMap::Impl {
   uint64_t sequence = 0;
   std::deque<Scan> scans;
   size_t static_voxels = 0;
-  size_t dropped = 0;
+  size_t refused = 0;
   double inverse = 5.0;
 };
 
@@ -91,18 +91,16 @@ void ShortTermStaticMap::update(double now, const Eigen::Vector3d& sensor,
     if (!last || !(*last == *k)) {
       last = k;
       auto it = m.live.find(*k);
-      if (it == m.live.end()) {
-        if (m.live.size() >= config_.max_voxels) {
-          ++m.dropped;
-          voxel = nullptr;
-          continue;
-        }
+      if (it == m.live.end() && m.live.size() < config_.max_voxels)
         it = m.live.emplace(*k, Impl::Voxel{}).first;
-      }
-      voxel = &it.value();  // valid until the next insertion, i.e. the next voxel
-      if (voxel->pending == 0) scan.counts.emplace_back(*k, 0);  // first point of this scan
+      // Valid until the next insertion, i.e. the next voxel; none at the cap (points refused).
+      voxel = it == m.live.end() ? nullptr : &it.value();
+      if (voxel && voxel->pending == 0) scan.counts.emplace_back(*k, 0);  // first of this scan
     }
-    if (voxel) ++voxel->pending;
+    if (voxel)
+      ++voxel->pending;
+    else
+      ++m.refused;
   }
   for (auto& [key, n] : scan.counts) {
     Impl::Voxel& v = m.live.find(key).value();
@@ -124,6 +122,6 @@ bool ShortTermStaticMap::isStatic(const Eigen::Vector3d& p) const {
 
 size_t ShortTermStaticMap::voxelCount() const { return impl_->live.size(); }
 size_t ShortTermStaticMap::staticVoxelCount() const { return impl_->static_voxels; }
-size_t ShortTermStaticMap::droppedVoxels() const { return impl_->dropped; }
+size_t ShortTermStaticMap::refusedPoints() const { return impl_->refused; }
 
 }  // namespace stlio

@@ -43,7 +43,8 @@ SpatialConsistencyResult spatialConsistencyCheck(const std::vector<Eigen::Vector
   SpatialConsistencyResult out;
   out.labels.assign(raw_world.size(), kFiltered);
   for (size_t i = 0; i < raw_world.size(); ++i)
-    if (source[i] >= 0) out.labels[i] = labelOf(ds_stability[static_cast<size_t>(source[i])]);
+    if (source[i] >= 0 && raw_world[i].allFinite())
+      out.labels[i] = labelOf(ds_stability[static_cast<size_t>(source[i])]);
   if (!config.enabled) return out;
 
   // Cluster the unstable downsampled points.

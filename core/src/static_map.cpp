@@ -92,6 +92,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
   Impl& m = *impl_;
   MapDelta delta;
   delta.version = ++m.version;
+  delta.resolution = config_.resolution;
   delta.removal_voxel = config_.removal_voxel;
   for (const Eigen::Vector3d& p : dynamic_points) {
     const std::optional<RegionKey> k = regionOf(p.cast<float>(), m.inverse_region);
@@ -188,6 +189,7 @@ void StaticMapReplica::apply(const MapDelta& delta) {
   }
   // Validated: now change.
   m.removal_voxel = delta.removal_voxel;
+  m.resolution = delta.resolution;
   for (const RegionKey& k : delta.removed) {
     const auto it = m.regions.find(k);
     if (it == m.regions.end()) continue;

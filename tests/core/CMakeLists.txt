@@ -4,5 +4,6 @@ stlio_add_test(test_core
   SOURCES test_imu_units.cpp test_imu_init.cpp test_filter_pieces.cpp
           test_temporal_window_map.cpp test_spatio_temporal_normal.cpp
           test_temporal_moment_grid.cpp test_stability_classifier.cpp
+          test_static_map.cpp test_spatial_consistency.cpp
           ${STLIO_VOXEL_MAP_TESTS}
   LIBS stlio_core TBB::tbb)

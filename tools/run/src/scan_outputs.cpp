@@ -109,6 +109,8 @@ void ScanOutputs::writeStaticMap(const StaticMap& map) {
   m.refused_points = map.refusedPoints();
   const MapSnapshot rebuilt = replica_.snapshot();
   m.replica_identical = !replica_broken_ && rebuilt.version == saved.version &&
+                        rebuilt.resolution == saved.resolution &&
+                        rebuilt.removal_voxel == saved.removal_voxel &&
                         rebuilt.points == saved.points;
   if (!m.replica_identical)
     problems_.push_back("the static map rebuilt from the deltas differs from the saved one (" +

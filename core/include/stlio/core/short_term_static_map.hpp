@@ -20,7 +20,7 @@ struct ShortTermStaticMapConfig {
   int min_points = 5;             // static points within the lifetime for a static voxel
   int min_scans = 5;              // ... from this many distinct scans (at most 64)
   double max_range = 40.0;        // m from the sensor; farther points are not kept
-  size_t max_voxels = 2000000;    // hard cap: further new voxels are dropped (counted)
+  size_t max_voxels = 2000000;    // hard cap: points that would need a new voxel are refused
 };
 
 class ShortTermStaticMap {
@@ -43,7 +43,7 @@ class ShortTermStaticMap {
 
   size_t voxelCount() const;        // voxels with any live point
   size_t staticVoxelCount() const;  // of them, static
-  size_t droppedVoxels() const;     // new voxels refused at the cap, ever
+  size_t refusedPoints() const;     // static points refused at the voxel cap, ever
   const ShortTermStaticMapConfig& config() const { return config_; }
 
  private:

@@ -28,6 +28,7 @@ struct RegionKey {
 
 struct MapDelta {
   uint64_t version = 0;       // the map's version after this delta: previous + 1
+  double resolution = 0;      // m, the map's cell edge (informative: one point per cell)
   double removal_voxel = 0;   // m, edge of the removed regions
   std::vector<RegionKey> removed;       // applied first: every point in these regions goes
   std::vector<Eigen::Vector3f> added;   // then these are added
