@@ -1,5 +1,6 @@
 // stlio-eval end to end: the short form, explicit files, exit codes, JSON, plot.
 #include <catch2/catch.hpp>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -73,7 +74,8 @@ TEST_CASE("short form evaluates what is there and says what is absent") {
   writeTrajectories(f.sim / "gt.tum", f.run / "trajectory.tum", 0.1);
   // The map pair too; no label bags.
   stlio::io::writePcd((f.sim / "gt_cloud.pcd").string(), {{0, 0, 0, 0}, {5, 0, 0, 1}});
-  // The runner's map is in the estimate's frame: shifted by 2 m like the trajectory.
+  // The runner's map is in the estimate's frame: shifted by 2 m like the trajectory (the z
+  // offsets average out in the Umeyama alignment).
   stlio::io::writePcd((f.run / "static_map.pcd").string(), {{2.01f, 0, 0, 0}});
   const std::string json_file = (f.root / "out.json").string();
   const auto r =
@@ -92,7 +94,7 @@ TEST_CASE("short form evaluates what is there and says what is absent") {
   CHECK(j["map"]["status"] == "ok");
   CHECK(j["map"]["sa"].get<double>() == Approx(1.0));
   CHECK(j["map"]["da"].get<double>() == Approx(1.0));
-  CHECK(j["map"]["aligned_by_trajectory"] == true);
+  CHECK(j["map"]["alignment"] == "umeyama");
   std::ifstream in(json_file);
   std::string file_line;
   std::getline(in, file_line);
@@ -102,8 +104,41 @@ TEST_CASE("short form evaluates what is there and says what is absent") {
   const auto raw = runProgram({program(), f.sim.string(), f.run.string(), "--map-no-align"},
                               f.root.string());
   const auto k = lastJsonLine(raw.out);
-  CHECK(k["map"]["aligned_by_trajectory"] == false);
+  CHECK(k["map"]["alignment"] == "none");
   CHECK(k["map"]["sa"].get<double>() == Approx(0.0));
+}
+
+TEST_CASE("on a straight path the map is placed by the first poses") {
+  const Folders f = makeFolders("cli_straight_map");
+  // The estimate's frame: the ground truth's turned 90 deg about z and shifted.
+  Eigen::Isometry3d est_T_gt = Eigen::Isometry3d::Identity();
+  est_T_gt.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  est_T_gt.translation() = Eigen::Vector3d(1, 2, 0.5);
+  std::vector<stlio::io::StampedPose> g, e;
+  for (int k = 0; k < 40; ++k) {
+    stlio::io::StampedPose p;
+    p.time = 1700000000.0 + 0.1 * k;
+    p.position = {0.5 * k, 0.0, 0.0};
+    g.push_back(p);
+    p.position = est_T_gt * p.position;
+    p.orientation = Eigen::Quaterniond(est_T_gt.linear());
+    e.push_back(p);
+  }
+  stlio::io::writeTum((f.sim / "gt.tum").string(), g);
+  stlio::io::writeTum((f.run / "trajectory.tum").string(), e);
+  const Eigen::Vector3d wall(3, 4, 1), car(6, -2, 0);
+  stlio::io::writePcd((f.sim / "gt_cloud.pcd").string(),
+                      {{float(wall.x()), float(wall.y()), float(wall.z()), 0},
+                       {float(car.x()), float(car.y()), float(car.z()), 1}});
+  const Eigen::Vector3f w = (est_T_gt * wall).cast<float>();
+  stlio::io::writePcd((f.run / "static_map.pcd").string(), {{w.x(), w.y(), w.z(), 0}});
+  const auto r = runProgram({program(), f.sim.string(), f.run.string()}, f.root.string());
+  INFO(r.out << r.err);
+  const auto j = lastJsonLine(r.out);
+  CHECK(j["trajectory"]["alignment_degenerate"] == true);
+  CHECK(j["map"]["alignment"] == "first_pose");
+  CHECK(j["map"]["sa"].get<double>() == Approx(1.0));
+  CHECK(j["map"]["da"].get<double>() == Approx(1.0));
 }
 
 TEST_CASE("exit codes: 2 for usage errors, 1 for missing files and failures") {

@@ -124,9 +124,15 @@ EvaluationReport runEvaluation(const EvaluationRequest& r) {
              resolve("gt_map", "--gt-map", r.gt_map_pcd, r.sim_dir, "gt_cloud.pcd"),
              resolve("map", "--map", r.map_pcd, r.run_dir, "static_map.pcd"),
              [&](const std::string& gt, const std::string& map) {
-               const bool align = r.map_align && report.trajectory.has_value();
-               report.map = evaluateMapFiles(map, gt, r.map_radius,
-                                             align ? &report.trajectory->alignment : nullptr);
+               const Eigen::Isometry3d* to_gt = nullptr;
+               std::string how = "none";
+               if (r.map_align && report.trajectory) {
+                 const TrajectoryMetrics& t = *report.trajectory;
+                 to_gt = t.alignment_degenerate ? &t.first_pose_alignment : &t.alignment;
+                 how = t.alignment_degenerate ? "first_pose" : "umeyama";
+               }
+               report.map = evaluateMapFiles(map, gt, r.map_radius, to_gt);
+               report.map->alignment = how;
              });
   return report;
 }

@@ -103,7 +103,7 @@ json labelsJson(const LabelFileMetrics& f) {
 
 json mapJson(const MapMetrics& m) {
   return {{"radius_m", m.radius},
-          {"aligned_by_trajectory", m.aligned},
+          {"alignment", m.alignment},
           {"output_points", m.output_points},
           {"gt_points", m.gt_points},
           {"gt_non_finite", m.gt_non_finite},

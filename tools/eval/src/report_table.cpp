@@ -100,7 +100,7 @@ void printMap(std::ostream& out, const MapMetrics& m) {
   out << fmt::format("  {:<17}SA {} ({} / {})  DA {} ({} / {})  HA {}   radius {} m\n", "accuracy",
                      percent(m.sa), m.static_kept, m.gt_static, percent(m.da), m.dynamic_removed,
                      m.gt_dynamic, percent(m.ha), m.radius);
-  if (m.aligned) out << fmt::format("  {:<17}moved by the trajectory alignment\n", "frame");
+  if (m.aligned) out << fmt::format("  {:<17}moved by the {} alignment\n", "frame", m.alignment);
 }
 
 }  // namespace

@@ -76,6 +76,7 @@ TrajectoryMetrics evaluateTrajectory(const Trajectory& gt, const Trajectory& est
   // End drift: the estimate expressed from its first pose, placed on the first ground-truth pose.
   const Eigen::Isometry3d origin =
       gt_matched.front().transform() * est_matched.front().transform().inverse();
+  m.first_pose_alignment = origin;
   m.end_drift = (gt_points.back() - origin * est_points.back()).norm();
   m.end_drift_percent = percentOf(m.end_drift, m.path_length);
 

@@ -29,8 +29,9 @@ struct EvaluationRequest {
   LabelFileOptions labels;
   double map_radius = 0.05;
   // The runner's map is in its odometry frame (origin at the first body pose); the ground truth
-  // in the simulator's world. true: the map is moved by the trajectory's alignment (est -> gt)
-  // when the trajectory section succeeded, as the ATE is.
+  // in the simulator's world. true: when the trajectory section succeeded, the map is moved by
+  // the trajectory's alignment (est -> gt): Umeyama as for the ATE, or on a straight path, where
+  // that leaves the roll about the line open, the first-pose alignment.
   bool map_align = true;
 };
 
