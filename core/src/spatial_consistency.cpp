@@ -1,5 +1,6 @@
 #include "stlio/core/spatial_consistency.hpp"
 
+#include <tsl/robin_map.h>
 #include <tsl/robin_set.h>
 
 #include <algorithm>
@@ -28,6 +29,61 @@ ClusterVerdict shapeVerdict(const ClusterSummary& c, const SpatialConsistencyCon
   std::sort(edge.data(), edge.data() + 3);
   if (edge(2) / edge(1) > config.max_elongation) return ClusterVerdict::kElongated;
   return ClusterVerdict::kDynamic;
+}
+
+// Confirmed objects take in their UNRELIABLE neighbours within grow_distance (one step, no
+// chaining): the parts of a moving object seen for the first time (the front of a car coming
+// into view) have no history for the 4-D test, the rest of it has. Points in static M_scc
+// voxels are not taken.
+void growObjects(const std::vector<Eigen::Vector3d>& ds_world,
+                 const std::vector<Stability>& ds_stability, const Clustering& clustering,
+                 const std::vector<int32_t>& slot, const std::vector<int32_t>& source,
+                 const ShortTermStaticMap& scc, const SpatialConsistencyConfig& config,
+                 SpatialConsistencyResult& out) {
+  const double inverse = 1.0 / config.grow_distance;
+  const double reach2 = config.grow_distance * config.grow_distance;
+  tsl::robin_map<VoxelKey, std::vector<uint32_t>, VoxelKeyHash> dynamic_cells;
+  const auto clusterOf = [&](size_t k) {
+    return slot[k] < 0 ? -1 : clustering.cluster[static_cast<size_t>(slot[k])];
+  };
+  for (size_t k = 0; k < ds_world.size(); ++k) {
+    const int32_t c = clusterOf(k);
+    if (c < 0 || out.clusters[static_cast<size_t>(c)].verdict != ClusterVerdict::kDynamic) continue;
+    if (const std::optional<VoxelKey> key = voxelKeyOf(ds_world[k], inverse))
+      dynamic_cells[*key].push_back(static_cast<uint32_t>(k));
+  }
+  if (dynamic_cells.empty()) return;
+  std::vector<uint8_t> grown(ds_world.size(), 0);
+  for (size_t k = 0; k < ds_world.size(); ++k) {
+    // Candidates: no history, isolated unstable points and too-small clusters; not outliers.
+    const int32_t c = clusterOf(k);
+    const bool candidate =
+        ds_stability[k] == Stability::kUnreliable ||
+        (ds_stability[k] == Stability::kUnstable &&
+         (c < 0 || out.clusters[static_cast<size_t>(c)].verdict == ClusterVerdict::kTooSmall));
+    if (!candidate) continue;
+    const std::optional<VoxelKey> key = voxelKeyOf(ds_world[k], inverse);
+    if (!key) continue;
+    bool near = false;
+    for (int dx = -1; dx <= 1 && !near; ++dx)
+      for (int dy = -1; dy <= 1 && !near; ++dy)
+        for (int dz = -1; dz <= 1 && !near; ++dz) {
+          const auto it = dynamic_cells.find(VoxelKey{key->x + dx, key->y + dy, key->z + dz});
+          if (it == dynamic_cells.end()) continue;
+          for (uint32_t j : it->second)
+            if ((ds_world[j] - ds_world[k]).squaredNorm() <= reach2) {
+              near = true;
+              break;
+            }
+        }
+    grown[k] = near && !scc.isStatic(ds_world[k]);
+  }
+  for (size_t i = 0; i < source.size(); ++i) {
+    if (source[i] < 0 || out.labels[i] != kUnreliable || !grown[static_cast<size_t>(source[i])])
+      continue;
+    out.labels[i] = kDynamic;
+    ++out.grown_points;
+  }
 }
 
 }  // namespace
@@ -97,6 +153,7 @@ SpatialConsistencyResult spatialConsistencyCheck(const std::vector<Eigen::Vector
       default: out.labels[i] = kUnreliable; break;
     }
   }
+  if (config.grow_distance > 0) growObjects(ds_world, ds_stability, clustering, slot, source, scc, config, out);
   return out;
 }
 

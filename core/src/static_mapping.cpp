@@ -25,11 +25,14 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
         body, ds, voxel, classes, static_cast<uint8_t>(Stability::kUnstable));
     std::vector<Eigen::Vector3d> ds_world(ds.kept.size());
     for (size_t k = 0; k < ds.kept.size(); ++k) ds_world[k] = world[ds.kept[k]];
-    SpatialConsistencyResult scc = spatialConsistencyCheck(world, source, ds_world, *stability,
-                                                           short_term_, config_.consistency);
+    SpatialConsistencyConfig consistency = config_.consistency;
+    if (consistency.grow_distance < 0) consistency.grow_distance = 2.0 * voxel;
+    SpatialConsistencyResult scc =
+        spatialConsistencyCheck(world, source, ds_world, *stability, short_term_, consistency);
     out.labels = std::move(scc.labels);
     out.counts.clusters = static_cast<int>(scc.clusters.size());
     out.counts.noise_points = scc.noise_points;
+    out.counts.grown_points = scc.grown_points;
     for (const ClusterSummary& c : scc.clusters) {
       out.counts.dynamic += c.verdict == ClusterVerdict::kDynamic;
       out.counts.false_positive += c.verdict == ClusterVerdict::kFalsePositive;

@@ -374,6 +374,48 @@ TEST_CASE("spatial consistency: a compact unstable cluster unknown to M_scc is D
   }
 }
 
+TEST_CASE("spatial consistency: a confirmed object takes in its UNRELIABLE neighbours") {
+  // A moving box (unstable), its front seen for the first time (no history: UNRELIABLE) 0.2 m
+  // ahead of it, and an unrelated unreliable patch 3 m away.
+  const std::vector<Vector3d> box = grid(Vector3d(1, 1, 0.2), Vector3d(1.8, 1.8, 1.0), 0.1);
+  const std::vector<Vector3d> front = grid(Vector3d(2.0, 1, 0.2), Vector3d(2.2, 1.8, 1.0), 0.1);
+  const std::vector<Vector3d> far = grid(Vector3d(5, 1, 0.2), Vector3d(5.4, 1.8, 1.0), 0.1);
+  const Cloud c = cloudOf(join(join(box, front), far), [](const Vector3d& p) {
+    return p.x() < 1.9 ? Stability::kUnstable : Stability::kUnreliable;
+  });
+  const auto labelsOf = [&](const SpatialConsistencyResult& r, size_t from, size_t n) {
+    return std::vector<uint8_t>(r.labels.begin() + long(from), r.labels.begin() + long(from + n));
+  };
+  const ShortTermStaticMap empty;
+  SpatialConsistencyConfig config;
+  config.grow_distance = 0.5;
+  const SpatialConsistencyResult r = check(c, empty, config);
+  REQUIRE(r.clusters.size() == 1);
+  CHECK(r.clusters[0].verdict == ClusterVerdict::kDynamic);
+  CHECK(labelsOf(r, 0, box.size()) == std::vector<uint8_t>(box.size(), kDynamic));
+  CHECK(labelsOf(r, box.size(), front.size()) == std::vector<uint8_t>(front.size(), kDynamic));
+  CHECK(labelsOf(r, box.size() + front.size(), far.size()) ==
+        std::vector<uint8_t>(far.size(), kUnreliable));
+  CHECK(r.grown_points == static_cast<int>(front.size()));
+
+  SECTION("not where M_scc holds the neighbours static") {
+    ShortTermStaticMap scc;
+    for (int s = 0; s < 5; ++s) scc.update(0.1 * s, Vector3d::Zero(), front);
+    const SpatialConsistencyResult k = check(c, scc, config);
+    CHECK(labelsOf(k, box.size(), front.size()) ==
+          std::vector<uint8_t>(front.size(), kUnreliable));
+    CHECK(k.grown_points == 0);
+  }
+  SECTION("off (0), or a negative value left unresolved, grows nothing") {
+    for (double off : {0.0, -1.0}) {
+      config.grow_distance = off;
+      const SpatialConsistencyResult k = check(c, empty, config);
+      CHECK(labelsOf(k, box.size(), front.size()) ==
+            std::vector<uint8_t>(front.size(), kUnreliable));
+    }
+  }
+}
+
 TEST_CASE(
     "spatial consistency: an isolated unstable downsampled point labels its raw points "
     "UNRELIABLE") {
@@ -399,9 +441,9 @@ TEST_CASE(
 
 TEST_CASE("spatial consistency: an oversized or elongated cluster is rejected, UNRELIABLE") {
   const ShortTermStaticMap empty;
-  SECTION("box volume above max_box_volume: a floor and a wall, 6 x 6 x 3 m") {
-    const Cloud c = cloudOf(join(grid(Vector3d(0, 0, 0), Vector3d(6, 6, 0), 0.1),
-                                 grid(Vector3d(0, 0, 0.1), Vector3d(6, 0, 3), 0.1)),
+  SECTION("box volume above max_box_volume: a floor and a wall, 10 x 10 x 5 m (500 m^3)") {
+    const Cloud c = cloudOf(join(grid(Vector3d(0, 0, 0), Vector3d(10, 10, 0), 0.2),
+                                 grid(Vector3d(0, 0, 0.1), Vector3d(10, 0, 5), 0.2)),
                             kUnstableAll);
     const SpatialConsistencyResult r = check(c, empty);
     REQUIRE(r.clusters.size() == 1);
@@ -478,8 +520,8 @@ TEST_CASE(
 // The downsampler gives non-finite points no representative, but direct callers may pass one
 // with a source: it must not join a cluster (its NaN would poison the box and every shape test).
 TEST_CASE("spatial consistency: a non-finite raw point is FILTERED even with a source") {
-  Cloud c = cloudOf(join(grid(Vector3d(0, 0, 0), Vector3d(6, 6, 0), 0.1),
-                         grid(Vector3d(0, 0, 0.1), Vector3d(6, 0, 3), 0.1)),
+  Cloud c = cloudOf(join(grid(Vector3d(0, 0, 0), Vector3d(10, 10, 0), 0.2),
+                         grid(Vector3d(0, 0, 0.1), Vector3d(10, 0, 5), 0.2)),
                     kUnstableAll);
   c.raw.insert(c.raw.begin(), Vector3d(kNaN, 0, 0));
   c.source.insert(c.source.begin(), 0);

@@ -237,6 +237,42 @@ TEST_CASE("dynamic: keys reach the config, bad values are errors naming the key"
   CHECK_THAT(errorOf("dynamic: {windows_seconds: 1}"), Catch::Contains("dynamic.windows_seconds"));
 }
 
+TEST_CASE("consistency: and static_map: keys reach the config, bad values are errors") {
+  const run::RunConfig c = run::parseRunConfig(
+      "consistency: {enabled: false, eps: 0.8, min_neighbours: 4, max_box_volume: 50,\n"
+      "              grow_distance: 0.5, voxel_size: 0.3, lifetime_seconds: 3, min_scans: 4}\n"
+      "static_map: {resolution: 0.02, removal_voxel: 0.08, max_points: 1000}",
+      "test");
+  const SpatialConsistencyConfig& k = c.lio.mapping.consistency;
+  CHECK_FALSE(k.enabled);
+  CHECK(k.cluster.eps == 0.8);
+  CHECK(k.cluster.min_points == 4);
+  CHECK(k.max_box_volume == 50);
+  CHECK(k.grow_distance == 0.5);
+  CHECK(k.short_term.voxel_size == 0.3);
+  CHECK(k.short_term.lifetime_seconds == 3);
+  CHECK(k.short_term.min_scans == 4);
+  CHECK(c.lio.mapping.map.resolution == 0.02);
+  CHECK(c.lio.mapping.map.removal_voxel == 0.08);
+  CHECK(c.lio.mapping.map.max_points == 1000);
+  CHECK(run::parseRunConfig("consistency: {grow_distance: auto}", "test")
+            .lio.mapping.consistency.grow_distance < 0);
+  CHECK(run::parseRunConfig("", "test").lio.mapping.consistency.grow_distance < 0);  // auto
+
+  CHECK_THAT(errorOf("consistency: {grow_distance: far}"),
+             Catch::Contains("consistency.grow_distance"));
+  CHECK_THAT(errorOf("consistency: {static_overlap: 1.5}"),
+             Catch::Contains("consistency.static_overlap"));
+  CHECK_THAT(errorOf("consistency: {min_scans: 65}"), Catch::Contains("consistency.min_scans"));
+  CHECK_THAT(errorOf("consistency: {max_elongation: 0.5}"),
+             Catch::Contains("consistency.max_elongation"));
+  CHECK_THAT(errorOf("consistency: {epsilon: 1}"), Catch::Contains("consistency.epsilon"));
+  CHECK_THAT(errorOf("static_map: {resolution: 0.1}"), Catch::Contains("static_map.resolution"));
+  CHECK_THAT(errorOf("static_map: {removal_voxel: 0.17}"),
+             Catch::Contains("static_map.removal_voxel"));
+  CHECK_THAT(errorOf("static_map: {max_points: 0}"), Catch::Contains("static_map.max_points"));
+}
+
 TEST_CASE("a missing config file is a ConfigError naming it") {
   CHECK_THROWS_WITH(run::loadRunConfig("/nonexistent/sensor.yaml"),
                     Catch::Contains("/nonexistent/sensor.yaml"));

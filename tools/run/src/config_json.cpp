@@ -82,6 +82,8 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
                       {"max_box_volume", k.max_box_volume},
                       {"max_elongation", k.max_elongation},
                       {"static_overlap", k.static_overlap},
+                      {"grow_distance", k.grow_distance < 0 ? nlohmann::ordered_json("auto")
+                                                            : nlohmann::ordered_json(k.grow_distance)},
                       {"voxel_size", k.short_term.voxel_size},
                       {"lifetime_seconds", k.short_term.lifetime_seconds},
                       {"min_points", k.short_term.min_points},

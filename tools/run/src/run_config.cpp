@@ -221,6 +221,16 @@ void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
   c.static_overlap = m.positive("static_overlap", c.static_overlap);
   if (c.static_overlap > 1.0)
     throw ConfigError(m.where("static_overlap") + ": a share, at most 1");
+  if (m.has("grow_distance")) {
+    const YAML::Node g = m.raw("grow_distance");
+    if (g.IsScalar() && g.Scalar() == "auto") {
+      c.grow_distance = -1.0;  // twice the downsampling voxel
+    } else {
+      c.grow_distance = m.nonNegative("grow_distance", 0.0);
+      if (c.grow_distance > 5.0)
+        throw ConfigError(m.where("grow_distance") + ": auto, 0 (off) or at most 5 m");
+    }
+  }
   ShortTermStaticMapConfig& t = c.short_term;
   t.voxel_size = cellSize(m, "voxel_size", t.voxel_size);
   t.lifetime_seconds = m.positive("lifetime_seconds", t.lifetime_seconds);

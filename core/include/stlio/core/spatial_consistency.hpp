@@ -25,9 +25,15 @@ struct SpatialConsistencyConfig {
   DbscanConfig cluster{1.0, 3};
   int min_cluster_points = 5;         // raw points; fewer: not an object (UNRELIABLE)
   int max_cluster_points = 1000000;   // raw points; more: an outlier (UNRELIABLE)
-  double max_box_volume = 100.0;  // m^3; a larger box is an outlier (a whole truck is ~90)
+  // m^3; a larger box is an outlier. A whole truck is ~90, and a cluster also holds what the
+  // 4-D test flags next to the object (100 cut OS1-128 DA from 76 to 66 %).
+  double max_box_volume = 400.0;
   double max_elongation = 10.0;       // longest / middle box edge; above it an outlier
   double static_overlap = 0.7;        // share of the cluster's voxels static in M_scc: false positive
+  // m; 0: off. A confirmed object takes in the UNRELIABLE points this close to it (parts seen
+  // for the first time, without history) unless M_scc holds them static. Negative: twice the
+  // downsampling voxel (StaticMapping resolves it; spatialConsistencyCheck treats it as off).
+  double grow_distance = -1.0;
   ShortTermStaticMapConfig short_term;  // M_scc
 };
 
@@ -44,6 +50,7 @@ struct SpatialConsistencyResult {
   std::vector<uint8_t> labels;  // per raw point: kStatic / kDynamic / kUnreliable (kFiltered: none)
   std::vector<ClusterSummary> clusters;
   int noise_points = 0;  // unstable raw points in no cluster (isolated): UNRELIABLE
+  int grown_points = 0;  // UNRELIABLE raw points taken into a confirmed object: DYNAMIC
 };
 
 // raw_world: the raw points (world frame; non-finite ones are FILTERED); source: per raw point,

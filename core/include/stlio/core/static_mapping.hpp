@@ -24,6 +24,7 @@ struct StaticMappingConfig {
 struct StaticMappingCounts {
   int clusters = 0, dynamic = 0, false_positive = 0, too_small = 0, outliers = 0;
   int noise_points = 0;  // isolated unstable raw points
+  int grown_points = 0;  // UNRELIABLE raw points taken into confirmed objects
   size_t map_points = 0, scc_static_voxels = 0;
 };
 
