@@ -131,9 +131,11 @@ def scenario_duration(scenario):
     return float(match.group(1)) if match else None
 
 
-def simulation_is_current(sim_dir, scenario, duration):
+def simulation_is_current(sim_dir, scenario, duration, benchmark=False):
     summary = read_json(sim_dir / "sim_summary.json")
     if summary is None or not (sim_dir / "data.bag").is_file():
+        return False
+    if benchmark and not (sim_dir / "gt_cloud.pcd").is_file():
         return False
     # stlio-sim keeps a copy of the scenario it simulated: an edited scenario is simulated anew.
     copy = sim_dir / "scenario.yaml"
@@ -144,14 +146,15 @@ def simulation_is_current(sim_dir, scenario, duration):
     return wanted is not None and got is not None and math.isclose(got, wanted, rel_tol=1e-6)
 
 
-def simulate(args, scenario, sensor, pair_dir):
+def simulate(args, scenario, sensor, pair_dir, benchmark=False):
+    """benchmark: also the pcd/ frames and gt_cloud.pcd (for the static-map figures)."""
     sim_dir = pair_dir / "sim"
-    if simulation_is_current(sim_dir, scenario, args.duration):
+    if simulation_is_current(sim_dir, scenario, args.duration, benchmark):
         log(f"[{scenario}:{sensor}] sim: kept {sim_dir}")
         return None
     shutil.rmtree(sim_dir, ignore_errors=True)
     command = [args.programs["sim"], scenario_file(scenario), sim_dir, "--sensor", sensor,
-               "--no-benchmark", "--quiet"]
+               "--quiet"] + ([] if benchmark else ["--no-benchmark"])
     if args.duration is not None:
         command += ["--duration", repr(args.duration)]
     code, seconds = run_logged(command, pair_dir / "logs" / "sim.log")
