@@ -1,5 +1,6 @@
 #include "stlio/core/posed_mapping.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "stlio/core/range_mask.hpp"
@@ -45,7 +46,9 @@ struct PosedMapping::Impl {
     std::vector<Eigen::Vector3d> body(scan.points.size());
     for (size_t i = 0; i < scan.points.size(); ++i) {
       const ScanPoint& p = scan.points[i];
-      const Eigen::Isometry3d world_T_body = *track.at(scan.start_time + p.time);
+      // Clamped: start + offset may round a few ulps past the end the track was checked for.
+      const double t = std::clamp(scan.start_time + p.time, scan.start_time, scan.end_time);
+      const Eigen::Isometry3d world_T_body = track.at(t).value_or(*end_pose);
       body[i] = end_T_world * (world_T_body * (config.body_T_lidar * Eigen::Vector3d(p.x, p.y, p.z)));
     }
     result.times.undistort = msSince(t0);

@@ -113,7 +113,16 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
     if (!k) continue;
     if (!last || !(*last == *k)) {
       last = k;
-      region = &m.regions[*k];  // values move when the map grows: fetched again per region
+      auto it = m.regions.find(*k);
+      // At the cap no new region is made: memory stays bounded (its points are refused below).
+      if (it == m.regions.end() && m.points < config_.max_points)
+        it = m.regions.emplace(*k, Region{}).first;
+      // Values move when the map grows: fetched again per region.
+      region = it == m.regions.end() ? nullptr : &it.value();
+    }
+    if (!region) {
+      ++m.refused;
+      continue;
     }
     // The cell within the region, from the same float point the replica sees.
     const Eigen::Vector3d local = f.cast<double>() * m.inverse_resolution -

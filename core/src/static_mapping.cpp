@@ -1,5 +1,7 @@
 #include "stlio/core/static_mapping.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include "stlio/core/label_upsampling.hpp"
 #include "stlio/core/point_label.hpp"
 
@@ -51,8 +53,10 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
     if (out.labels[i] == kStatic) static_points.push_back(world[i]);
     if (out.labels[i] == kDynamic) dynamic_points.push_back(world[i]);
   }
-  short_term_.update(time, world_T_body.translation(), static_points);
-  out.delta = map_.update(static_points, dynamic_points);
+  // Independent of each other, and each a stream of hash lookups: one per core.
+  tbb::parallel_invoke(
+      [&] { short_term_.update(time, world_T_body.translation(), static_points); },
+      [&] { out.delta = map_.update(static_points, dynamic_points); });
   out.counts.map_points = map_.size();
   out.counts.scc_static_voxels = short_term_.staticVoxelCount();
   return out;

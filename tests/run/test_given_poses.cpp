@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "run_test_data.hpp"
+#include "stlio/io/bag.hpp"
 #include "stlio/io/pcd.hpp"
 #include "stlio/io/tum.hpp"
 #include "stlio/run/runner.hpp"
@@ -126,4 +127,47 @@ TEST_CASE("benchmark frames in, the cleaned static map out") {
   fs::create_directories(dir / "empty");
   CHECK_THROWS_WITH(run::runBag(options((dir / "empty").string(), dir / "out_empty")),
                     Catch::Contains("no .pcd frames"));
+
+  // Flat layout: the numbered frames beside gt_cloud.pcd, which is not taken for a frame.
+  const fs::path flat = dir / "flat";
+  fs::create_directories(flat);
+  for (const char* name : {"000000.pcd", "000001.pcd", "000002.pcd"})
+    fs::copy_file(sim / "pcd" / name, flat / name);
+  fs::copy_file(sim / "gt_cloud.pcd", flat / "gt_cloud.pcd");
+  const run::RunSummary f = run::runBag(options(flat.string(), dir / "out_flat"));
+  CHECK(f.scans_in == 3);
+
+  // A frame without a VIEWPOINT cannot be placed: an error naming it.
+  const fs::path bare = dir / "bare";
+  fs::create_directories(bare);
+  io::writePcd((bare / "000000.pcd").string(), {{1, 2, 3, 0}});
+  std::string text = slurp((bare / "000000.pcd").string());
+  const size_t at = text.find("VIEWPOINT");
+  REQUIRE(at != std::string::npos);
+  text.erase(at, text.find('\n', at) - at + 1);
+  std::ofstream((bare / "000000.pcd").string(), std::ios::binary | std::ios::trunc) << text;
+  CHECK_THROWS_WITH(run::runBag(options(bare.string(), dir / "out_bare")),
+                    Catch::Contains("000000.pcd") && Catch::Contains("no VIEWPOINT"));
+}
+
+TEST_CASE("given poses: a bag without IMU is accepted") {
+  const fs::path dir = fs::path(STLIO_TEST_DATA_DIR) / "run_given_poses_no_imu";
+  const std::string bag = simulate(dir.string(), "vlp16", 3.0);
+  const std::string lidar_only = (dir / "lidar_only.bag").string();
+  {
+    io::BagWriter out(lidar_only);
+    io::BagHandlers h;
+    h.cloud = [&](const std::string& topic, int64_t t, const io::PointCloud2Message& m) {
+      out.write(topic, t, m);
+    };
+    io::BagReader(bag).read({"/velodyne_points"}, h);
+  }
+  run::RunOptions o = options(lidar_only, dir / "out");
+  CHECK_THROWS_WITH(run::runBag(o), Catch::Contains("IMU"));  // the estimator needs it
+  o.poses_path = (dir / "sim" / "gt.tum").string();
+  const run::RunSummary s = run::runBag(o);
+  CHECK(s.error.empty());
+  CHECK(s.imu_samples == 0);
+  CHECK(s.scans_with_pose == s.scans_in);
+  CHECK(s.scans_in > 20);
 }

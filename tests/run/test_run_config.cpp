@@ -271,6 +271,8 @@ TEST_CASE("consistency: and static_map: keys reach the config, bad values are er
   CHECK_THAT(errorOf("static_map: {removal_voxel: 0.17}"),
              Catch::Contains("static_map.removal_voxel"));
   CHECK_THAT(errorOf("static_map: {max_points: 0}"), Catch::Contains("static_map.max_points"));
+  CHECK_THAT(errorOf("preprocess: {downsample_voxel: 0.5}\nconsistency: {eps: 0.3}"),
+             Catch::Contains("consistency.eps") && Catch::Contains("downsample_voxel"));
 }
 
 TEST_CASE("a missing config file is a ConfigError naming it") {

@@ -19,6 +19,7 @@ namespace {
 struct PcdHeader {
   Eigen::Vector3d viewpoint_position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond viewpoint_orientation = Eigen::Quaterniond::Identity();
+  bool has_viewpoint = false;
 };
 
 Eigen::Matrix<double, 7, 1> parseViewpoint(const std::string& path, const std::string& line) {
@@ -55,6 +56,7 @@ PcdHeader scanHeader(const std::string& path) {
       const Eigen::Matrix<double, 7, 1> v = parseViewpoint(path, line);
       header.viewpoint_position = v.head<3>();
       header.viewpoint_orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
+      header.has_viewpoint = true;
     }
     if (key == "DATA") break;
   }
@@ -122,6 +124,7 @@ PcdCloud readPcd(const std::string& path) {
   }
   out.viewpoint_position = header.viewpoint_position;
   out.viewpoint_orientation = header.viewpoint_orientation;
+  out.has_viewpoint = header.has_viewpoint;
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -18,18 +19,28 @@ std::vector<std::string> listBenchmarkFrames(const std::string& dir) {
   fs::path folder = fs::path(dir) / "pcd";
   if (!fs::is_directory(folder, ec)) folder = dir;
   std::vector<std::string> frames;
+  // Frames are numbered (NNNNNN.pcd): gt_cloud.pcd or a map beside them is not a frame.
+  const auto numbered = [](const fs::path& p) {
+    const std::string stem = p.stem().string();
+    return !stem.empty() && std::all_of(stem.begin(), stem.end(),
+                                        [](char c) { return c >= '0' && c <= '9'; });
+  };
   for (const fs::directory_entry& e : fs::directory_iterator(folder, ec))
-    if (e.is_regular_file() && e.path().extension() == ".pcd") frames.push_back(e.path().string());
+    if (e.is_regular_file() && e.path().extension() == ".pcd" && numbered(e.path()))
+      frames.push_back(e.path().string());
   if (ec) throw std::runtime_error("cannot list '" + folder.string() + "': " + ec.message());
   if (frames.empty())
     throw std::runtime_error("no .pcd frames in '" + folder.string() +
-                             "' (expected the benchmark layout DIR/pcd/NNNNNN.pcd)");
+                             "' (expected the benchmark layout DIR/pcd/NNNNNN.pcd, numbered)");
   std::sort(frames.begin(), frames.end());
   return frames;
 }
 
 BenchmarkFrame readBenchmarkFrame(const std::string& path, uint64_t index, double period) {
   const io::PcdCloud cloud = io::readPcd(path);
+  if (!cloud.has_viewpoint)
+    throw std::runtime_error(path + ": no VIEWPOINT line (the benchmark frames carry the sensor "
+                                    "pose there; without it the ranges would be from the origin)");
   const Eigen::Quaterniond& q = cloud.viewpoint_orientation;
   if (!cloud.viewpoint_position.allFinite() || !q.coeffs().allFinite() ||
       std::abs(q.norm() - 1.0) > 1e-3)

@@ -301,6 +301,13 @@ RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin
     readDynamic(top.child("dynamic"), config.lio.dynamic);
     readConsistency(top.child("consistency"), config.lio.mapping.consistency);
     readStaticMap(top.child("static_map"), config.lio.mapping.map);
+    // DBSCAN runs on the downsampled points, one per voxel: a smaller eps links none of them.
+    const double eps = config.lio.mapping.consistency.cluster.eps;
+    if (eps < config.lio.downsample_voxel)
+      throw ConfigError("consistency.eps: " + std::to_string(eps) +
+                        " m is below preprocess.downsample_voxel (" +
+                        std::to_string(config.lio.downsample_voxel) +
+                        " m): the downsampled unstable points would all be isolated");
     top.finish();
   } catch (const ConfigError& e) {
     throw ConfigError(origin + ": " + e.what());

@@ -246,8 +246,10 @@ RunSummary runBag(const RunOptions& options) {
   const InputConfig& in = summary.config.input;
   summary.topics =
       selectTopics(bag.topics(), options.imu_topic.empty() ? in.imu_topic : options.imu_topic,
-                   options.points_topic.empty() ? in.points_topic : options.points_topic);
-  if (summary.topics.imu_messages == 0)
+                   options.points_topic.empty() ? in.points_topic : options.points_topic,
+                   !poses.has_value());
+  // With given poses the IMU is not used (only counted and its unit checked when there is one).
+  if (!poses && summary.topics.imu_messages == 0)
     throw RunError("the IMU topic " + summary.topics.imu + " has no messages");
 
   OutputFolder folder(options.out_dir);
@@ -256,7 +258,9 @@ RunSummary runBag(const RunOptions& options) {
                     summary.topics.imu_messages + summary.topics.points_messages,
                     poses ? ScanProcessor::Source::kGivenPoses : ScanProcessor::Source::kEstimator,
                     std::move(poses));
-    bag.read({summary.topics.imu, summary.topics.points}, session.handlers());
+    std::vector<std::string> read_topics{summary.topics.points};
+    if (!summary.topics.imu.empty()) read_topics.push_back(summary.topics.imu);
+    bag.read(read_topics, session.handlers());
     session.finish();
   }
   finishSummary(summary, folder, start);

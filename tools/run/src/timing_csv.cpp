@@ -1,5 +1,7 @@
 #include "stlio/run/timing_csv.hpp"
 
+#include <algorithm>
+
 #include <cinttypes>
 #include <cstdio>
 #include <stdexcept>
@@ -40,8 +42,25 @@ void TimingCsv::add(const ScanResult& r, uint32_t input_points) {
 }
 
 void TimingCsv::addUnprocessed(int64_t header_stamp_ns, uint32_t input_points, const char* state) {
-  out_ << formatStamp(header_stamp_ns) << ",0,0,0,0,0,0,0,0," << input_points
-       << ",0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0," << state << '\n';
+  // Column by column from the header, so the row cannot drift from it when columns are added.
+  std::string line;
+  const std::string columns = kTimingColumns;
+  size_t start = 0;
+  while (start <= columns.size()) {
+    const size_t end = std::min(columns.find(',', start), columns.size());
+    const std::string name = columns.substr(start, end - start);
+    if (!line.empty()) line += ',';
+    if (name == "stamp")
+      line += formatStamp(header_stamp_ns);
+    else if (name == "points")
+      line += std::to_string(input_points);
+    else if (name == "state")
+      line += state;
+    else
+      line += '0';
+    start = end + 1;
+  }
+  out_ << line << '\n';
 }
 
 void TimingCsv::close() {

@@ -1,5 +1,7 @@
 #include "stlio/run/topic_selection.hpp"
 
+#include <algorithm>
+
 #include <functional>
 
 namespace stlio::run {
@@ -56,15 +58,19 @@ bool isCloudType(const std::string& datatype) {
 }
 
 SelectedTopics selectTopics(const std::vector<io::BagTopic>& topics, const std::string& imu_topic,
-                            const std::string& points_topic) {
-  const io::BagTopic& imu = pick(topics, imu_topic, isImuType, "IMU", "sensor_msgs/Imu",
-                                 "--imu-topic or input.imu_topic");
+                            const std::string& points_topic, bool imu_required) {
+  SelectedTopics s;
+  const bool any_imu = std::any_of(topics.begin(), topics.end(),
+                                   [](const io::BagTopic& t) { return isImuType(t.datatype); });
+  if (imu_required || !imu_topic.empty() || any_imu) {
+    const io::BagTopic& imu = pick(topics, imu_topic, isImuType, "IMU", "sensor_msgs/Imu",
+                                   "--imu-topic or input.imu_topic");
+    s.imu = imu.name;
+    s.imu_messages = imu.message_count;
+  }
   const io::BagTopic& points = pick(topics, points_topic, isCloudType, "point-cloud",
                                     "sensor_msgs/PointCloud2 or livox_ros_driver(2)/CustomMsg",
                                     "--points-topic or input.points_topic");
-  SelectedTopics s;
-  s.imu = imu.name;
-  s.imu_messages = imu.message_count;
   s.points = points.name;
   s.points_datatype = points.datatype;
   s.points_kind = points.datatype == "sensor_msgs/PointCloud2" ? CloudKind::kPointCloud2

@@ -51,6 +51,9 @@ struct DynamicConfig {
 class DynamicDetector {
  public:
   explicit DynamicDetector(const DynamicConfig& config);
+  // grid_levels_ points into grids_: a copy would point into the original.
+  DynamicDetector(const DynamicDetector&) = delete;
+  DynamicDetector& operator=(const DynamicDetector&) = delete;
 
   // A new scan: M_t drops what is older than end_time - window; `body` are the scan's
   // downsampled points (body frame at scan end), `times` their absolute times (s).

@@ -34,7 +34,8 @@ struct MapDelta {
   std::vector<Eigen::Vector3f> added;   // then these are added
 };
 
-// A full copy: the points in a canonical order (sorted by region, then cell), and the version.
+// A full copy: the points in a canonical order (regions sorted by key, within a region in the
+// order they were added, which map and replica share), and the version.
 struct MapSnapshot {
   uint64_t version = 0;
   double resolution = 0, removal_voxel = 0;

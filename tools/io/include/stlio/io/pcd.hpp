@@ -23,6 +23,7 @@ struct PcdCloud {
   bool has_intensity = false;  // false: the file has no intensity field and intensities are 0
   Eigen::Vector3d viewpoint_position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond viewpoint_orientation = Eigen::Quaterniond::Identity();
+  bool has_viewpoint = false;  // the header had a VIEWPOINT line (else the identity above)
 };
 
 // Binary PCD with fields x y z intensity (float32, little-endian), height 1. The VIEWPOINT is

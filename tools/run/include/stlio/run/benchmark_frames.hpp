@@ -10,7 +10,8 @@
 
 namespace stlio::run {
 
-// DIR/pcd/*.pcd, or DIR/*.pcd when DIR has no pcd/ folder, sorted by name. Throws
+// DIR/pcd/NNN.pcd, or DIR/NNN.pcd when DIR has no pcd/ folder (numbered names only: not
+// gt_cloud.pcd), sorted by name. Throws
 // std::runtime_error naming the folder when there are none.
 std::vector<std::string> listBenchmarkFrames(const std::string& dir);
 
@@ -21,7 +22,8 @@ struct BenchmarkFrame {
 };
 
 // Frame `index` of the sequence, stamped 1 + index x period (s). Non-finite points are FILTERED.
-// Throws std::runtime_error naming the file (unreadable PCD, non-finite or non-unit VIEWPOINT).
+// Throws std::runtime_error naming the file (unreadable PCD, no, non-finite or non-unit
+// VIEWPOINT).
 BenchmarkFrame readBenchmarkFrame(const std::string& path, uint64_t index, double period);
 
 }  // namespace stlio::run

@@ -31,7 +31,8 @@ bool isCloudType(const std::string& datatype);  // PointCloud2 or either Livox C
 
 // `imu_topic` / `points_topic`: the requested names, empty for auto-detection. Throws TopicError
 // for: a requested topic the bag lacks or of the wrong type, no candidate, several candidates.
+// imu_required false (given poses): a bag without an IMU topic gives an empty `imu`.
 SelectedTopics selectTopics(const std::vector<io::BagTopic>& topics, const std::string& imu_topic,
-                            const std::string& points_topic);
+                            const std::string& points_topic, bool imu_required = true);
 
 }  // namespace stlio::run
