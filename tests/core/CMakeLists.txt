@@ -4,6 +4,7 @@ stlio_add_test(test_core
   SOURCES test_imu_units.cpp test_imu_init.cpp test_filter_pieces.cpp
           test_temporal_window_map.cpp test_spatio_temporal_normal.cpp
           test_temporal_moment_grid.cpp test_stability_classifier.cpp
-          test_static_map.cpp test_spatial_consistency.cpp
+          test_dbscan.cpp test_short_term_static_map.cpp test_static_map.cpp
+          test_spatial_consistency.cpp test_static_mapping_scenes.cpp test_label_upsampling.cpp
           ${STLIO_VOXEL_MAP_TESTS}
   LIBS stlio_core TBB::tbb)
