@@ -53,9 +53,8 @@ void DynamicDetector::commit(const std::vector<Eigen::Vector3d>& world_points) {
   const double frame_time = std::max(end_time_, last_frame_time_);
   last_frame_time_ = frame_time;
   if (config_.neighbourhood == Neighbourhood::kCells) {
-    tbb::parallel_for(size_t{0}, grids_.size(), [&](size_t g) {
-      grids_[g].insertFrame(frame_time, world_points, times_);
-    });
+    tbb::parallel_for(size_t{0}, grids_.size(),
+                      [&](size_t g) { grids_[g].insertFrame(frame_time, world_points, times_); });
   } else {
     window_.insertFrame(frame_time, world_points, times_);
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/iekf_update.hpp"
 #include "stlio/core/imu_propagation.hpp"
@@ -59,10 +58,7 @@ struct Lio::Impl {
   uint64_t ignored_imu = 0;
 
   explicit Impl(const LioConfig& c)
-      : config(c),
-        map(c.map),
-        detector(c.dynamic),
-        mapping(c.mapping) {
+      : config(c), map(c.map), detector(c.dynamic), mapping(c.mapping) {
     noise.gyro = c.gyro_noise;
     noise.accel = c.accel_noise;
     noise.gyro_bias_walk = c.gyro_bias_walk;

@@ -23,9 +23,9 @@ PoseTrack::PoseTrack(std::vector<StampedBodyPose> poses) : poses_(std::move(pose
 std::optional<Eigen::Isometry3d> PoseTrack::at(double t, double tolerance) const {
   if (!(t >= begin() - tolerance && t <= end() + tolerance)) return std::nullopt;
   t = std::clamp(t, begin(), end());
-  const auto after = std::lower_bound(
-      poses_.begin(), poses_.end(), t,
-      [](const StampedBodyPose& p, double time) { return p.time < time; });
+  const auto after =
+      std::lower_bound(poses_.begin(), poses_.end(), t,
+                       [](const StampedBodyPose& p, double time) { return p.time < time; });
   if (after == poses_.begin()) return after->world_T_body;
   const StampedBodyPose& b = *after;
   const StampedBodyPose& a = *(after - 1);
@@ -33,8 +33,7 @@ std::optional<Eigen::Isometry3d> PoseTrack::at(double t, double tolerance) const
   const Eigen::Quaterniond qa(a.world_T_body.linear()), qb(b.world_T_body.linear());
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = qa.slerp(s, qb).normalized().toRotationMatrix();
-  out.translation() =
-      (1 - s) * a.world_T_body.translation() + s * b.world_T_body.translation();
+  out.translation() = (1 - s) * a.world_T_body.translation() + s * b.world_T_body.translation();
   return out;
 }
 

@@ -49,7 +49,8 @@ struct PosedMapping::Impl {
       // Clamped: start + offset may round a few ulps past the end the track was checked for.
       const double t = std::clamp(scan.start_time + p.time, scan.start_time, scan.end_time);
       const Eigen::Isometry3d world_T_body = track.at(t).value_or(*end_pose);
-      body[i] = end_T_world * (world_T_body * (config.body_T_lidar * Eigen::Vector3d(p.x, p.y, p.z)));
+      body[i] =
+          end_T_world * (world_T_body * (config.body_T_lidar * Eigen::Vector3d(p.x, p.y, p.z)));
     }
     result.times.undistort = msSince(t0);
 

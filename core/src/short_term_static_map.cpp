@@ -15,7 +15,7 @@ namespace stlio {
 struct ShortTermStaticMap::Impl {
   struct Scan {
     double time = 0;
-    uint64_t bit = 0;  // this scan's bit in Voxel::scans
+    uint64_t bit = 0;                              // this scan's bit in Voxel::scans
     std::vector<std::pair<VoxelKey, int>> counts;  // each voxel once
   };
   struct Voxel {

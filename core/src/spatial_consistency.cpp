@@ -14,9 +14,12 @@ namespace {
 
 uint8_t labelOf(Stability s) {
   switch (s) {
-    case Stability::kStable: return kStatic;
-    case Stability::kUnstable: return kDynamic;
-    case Stability::kUnreliable: break;
+    case Stability::kStable:
+      return kStatic;
+    case Stability::kUnstable:
+      return kDynamic;
+    case Stability::kUnreliable:
+      break;
   }
   return kUnreliable;
 }
@@ -132,7 +135,8 @@ SpatialConsistencyResult spatialConsistencyCheck(const std::vector<Eigen::Vector
     if (s.raw_points++ == 0) s.min = s.max = p;
     s.min = s.min.cwiseMin(p);
     s.max = s.max.cwiseMax(p);
-    if (const std::optional<VoxelKey> k = voxelKeyOf(p, inverse)) voxels[static_cast<size_t>(c)].insert(*k);
+    if (const std::optional<VoxelKey> k = voxelKeyOf(p, inverse))
+      voxels[static_cast<size_t>(c)].insert(*k);
   }
   const double size = scc.voxelSize();
   for (size_t c = 0; c < out.clusters.size(); ++c) {
@@ -148,12 +152,18 @@ SpatialConsistencyResult spatialConsistencyCheck(const std::vector<Eigen::Vector
   for (size_t i = 0; i < raw_world.size(); ++i) {
     if (cluster_of[i] < 0) continue;
     switch (out.clusters[static_cast<size_t>(cluster_of[i])].verdict) {
-      case ClusterVerdict::kDynamic: break;
-      case ClusterVerdict::kFalsePositive: out.labels[i] = kStatic; break;
-      default: out.labels[i] = kUnreliable; break;
+      case ClusterVerdict::kDynamic:
+        break;
+      case ClusterVerdict::kFalsePositive:
+        out.labels[i] = kStatic;
+        break;
+      default:
+        out.labels[i] = kUnreliable;
+        break;
     }
   }
-  if (config.grow_distance > 0) growObjects(ds_world, ds_stability, clustering, slot, source, scc, config, out);
+  if (config.grow_distance > 0)
+    growObjects(ds_world, ds_stability, clustering, slot, source, scc, config, out);
   return out;
 }
 

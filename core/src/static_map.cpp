@@ -125,8 +125,8 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
       continue;
     }
     // The cell within the region, from the same float point the replica sees.
-    const Eigen::Vector3d local = f.cast<double>() * m.inverse_resolution -
-                                  Eigen::Vector3d(k->x, k->y, k->z) * double(n);
+    const Eigen::Vector3d local =
+        f.cast<double>() * m.inverse_resolution - Eigen::Vector3d(k->x, k->y, k->z) * double(n);
     int bit = 0;
     for (int a = 0; a < 3; ++a)
       bit = bit * n + std::clamp(static_cast<int>(std::floor(local(a))), 0, n - 1);

@@ -54,9 +54,8 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
     if (out.labels[i] == kDynamic) dynamic_points.push_back(world[i]);
   }
   // Independent of each other, and each a stream of hash lookups: one per core.
-  tbb::parallel_invoke(
-      [&] { short_term_.update(time, world_T_body.translation(), static_points); },
-      [&] { out.delta = map_.update(static_points, dynamic_points); });
+  tbb::parallel_invoke([&] { short_term_.update(time, world_T_body.translation(), static_points); },
+                       [&] { out.delta = map_.update(static_points, dynamic_points); });
   out.counts.map_points = map_.size();
   out.counts.scc_static_voxels = short_term_.staticVoxelCount();
   return out;

@@ -1,6 +1,6 @@
 // stlio-eval end to end: the short form, explicit files, exit codes, JSON, plot.
-#include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -101,8 +101,8 @@ TEST_CASE("short form evaluates what is there and says what is absent") {
   CHECK(nlohmann::json::parse(file_line) == j);
 
   // Scored where it is, the map misses the static point by 2 m.
-  const auto raw = runProgram({program(), f.sim.string(), f.run.string(), "--map-no-align"},
-                              f.root.string());
+  const auto raw =
+      runProgram({program(), f.sim.string(), f.run.string(), "--map-no-align"}, f.root.string());
   const auto k = lastJsonLine(raw.out);
   CHECK(k["map"]["alignment"] == "none");
   CHECK(k["map"]["sa"].get<double>() == Approx(0.0));

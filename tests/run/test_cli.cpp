@@ -28,10 +28,9 @@ TEST_CASE("stlio-run --help documents every option") {
   const fs::path work = fs::path(STLIO_TEST_DATA_DIR) / "run_cli_help";
   const ProgramResult r = stlioRun({"--help"}, work);
   CHECK(r.exit_code == 0);
-  for (const char* option :
-       {"BAG", "--config", "--out", "--imu-topic", "--points-topic", "--poses", "--frame-period",
-        "--quiet", "trajectory.tum", "outputs.bag", "static_map.pcd", "timing.csv",
-        "summary.json", "Exit status"})
+  for (const char* option : {"BAG", "--config", "--out", "--imu-topic", "--points-topic", "--poses",
+                             "--frame-period", "--quiet", "trajectory.tum", "outputs.bag",
+                             "static_map.pcd", "timing.csv", "summary.json", "Exit status"})
     CHECK_THAT(r.out, Catch::Contains(option));
 }
 

@@ -1,8 +1,8 @@
 // A cloud that cannot be decoded is reported with its stamp, counted, and still appears in
 // outputs.bag with all its points FILTERED; a bag without one decodable cloud fails the run but
 // still writes the folder with the reason in summary.json.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -90,7 +90,9 @@ TEST_CASE("an undecodable cloud is reported, counted and written all FILTERED") 
   CHECK_THAT(timing[26],
              Catch::StartsWith(run::formatStamp(stamp)) && Catch::EndsWith("decode_error"));
   // Every row, processed or not, has the header's columns.
-  const auto fields = [](const std::string& row) { return std::count(row.begin(), row.end(), ','); };
+  const auto fields = [](const std::string& row) {
+    return std::count(row.begin(), row.end(), ',');
+  };
   for (const std::string& row : timing) CHECK(fields(row) == fields(timing[0]));
   const auto json = nlohmann::json::parse(slurp((dir / "out" / "summary.json").string()));
   CHECK(json["scans"]["decode_errors"] == 1);

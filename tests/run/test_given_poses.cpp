@@ -107,7 +107,8 @@ TEST_CASE("benchmark frames in, the cleaned static map out") {
   simulateWithFrames(dir.string(), "vlp16", 3.0);
   const fs::path sim = dir / "sim";
   size_t frames = 0;
-  for (const auto& e : fs::directory_iterator(sim / "pcd")) frames += e.path().extension() == ".pcd";
+  for (const auto& e : fs::directory_iterator(sim / "pcd"))
+    frames += e.path().extension() == ".pcd";
   REQUIRE(frames > 10);
   const run::RunSummary s = run::runBag(options(sim.string(), dir / "out"));
   CHECK(s.error.empty());

@@ -51,10 +51,11 @@ void addOptions(CLI::App& app, stlio::eval::EvaluationRequest& r, Outputs& out) 
                  "(m, inclusive)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_flag("--map-no-align", [&r](int64_t) { r.map_align = false; },
-               "score the map as it is (by default it is moved into the ground truth's frame by "
-               "the trajectory's Umeyama alignment, or on a straight path by the first-pose "
-               "alignment: the runner's odometry frame starts at the first body pose)");
+  app.add_flag(
+      "--map-no-align", [&r](int64_t) { r.map_align = false; },
+      "score the map as it is (by default it is moved into the ground truth's frame by "
+      "the trajectory's Umeyama alignment, or on a straight path by the first-pose "
+      "alignment: the runner's odometry frame starts at the first body pose)");
   app.add_option("--plot", out.plot_png,
                  "write a PNG (gnuplot, pngcairo): top view of ground truth and aligned "
                  "estimate, position error over time; skipped with a warning without gnuplot");

@@ -6,8 +6,8 @@
 
 namespace stlio::eval {
 
-MapMetrics evaluateMapFiles(const std::string& output_pcd, const std::string& gt_pcd,
-                            double radius, const Eigen::Isometry3d* output_to_gt) {
+MapMetrics evaluateMapFiles(const std::string& output_pcd, const std::string& gt_pcd, double radius,
+                            const Eigen::Isometry3d* output_to_gt) {
   const io::PcdCloud gt = io::readPcd(gt_pcd);
   if (!gt.has_intensity) {
     throw std::runtime_error(gt_pcd + " has no intensity field (0 static, 1 dynamic expected)");

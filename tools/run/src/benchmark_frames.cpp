@@ -22,8 +22,8 @@ std::vector<std::string> listBenchmarkFrames(const std::string& dir) {
   // Frames are numbered (NNNNNN.pcd): gt_cloud.pcd or a map beside them is not a frame.
   const auto numbered = [](const fs::path& p) {
     const std::string stem = p.stem().string();
-    return !stem.empty() && std::all_of(stem.begin(), stem.end(),
-                                        [](char c) { return c >= '0' && c <= '9'; });
+    return !stem.empty() &&
+           std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; });
   };
   for (const fs::directory_entry& e : fs::directory_iterator(folder, ec))
     if (e.is_regular_file() && e.path().extension() == ".pcd" && numbered(e.path()))
@@ -39,13 +39,15 @@ std::vector<std::string> listBenchmarkFrames(const std::string& dir) {
 BenchmarkFrame readBenchmarkFrame(const std::string& path, uint64_t index, double period) {
   const io::PcdCloud cloud = io::readPcd(path);
   if (!cloud.has_viewpoint)
-    throw std::runtime_error(path + ": no VIEWPOINT line (the benchmark frames carry the sensor "
-                                    "pose there; without it the ranges would be from the origin)");
+    throw std::runtime_error(path +
+                             ": no VIEWPOINT line (the benchmark frames carry the sensor "
+                             "pose there; without it the ranges would be from the origin)");
   const Eigen::Quaterniond& q = cloud.viewpoint_orientation;
   if (!cloud.viewpoint_position.allFinite() || !q.coeffs().allFinite() ||
       std::abs(q.norm() - 1.0) > 1e-3)
-    throw std::runtime_error(path + ": the VIEWPOINT is not a pose (tx ty tz qw qx qy qz with a "
-                                    "unit quaternion)");
+    throw std::runtime_error(path +
+                             ": the VIEWPOINT is not a pose (tx ty tz qw qx qy qz with a "
+                             "unit quaternion)");
   BenchmarkFrame f;
   f.world_T_sensor.linear() = q.normalized().toRotationMatrix();
   f.world_T_sensor.translation() = cloud.viewpoint_position;

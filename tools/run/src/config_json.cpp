@@ -74,22 +74,23 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
                   {"min_time_std", s.normal.min_time_std},
                   {"max_time_residual_share", s.normal.max_time_residual_share}};
   const SpatialConsistencyConfig& k = l.mapping.consistency;
-  j["consistency"] = {{"enabled", k.enabled},
-                      {"eps", k.cluster.eps},
-                      {"min_neighbours", k.cluster.min_points},
-                      {"min_cluster_points", k.min_cluster_points},
-                      {"max_cluster_points", k.max_cluster_points},
-                      {"max_box_volume", k.max_box_volume},
-                      {"max_elongation", k.max_elongation},
-                      {"static_overlap", k.static_overlap},
-                      {"grow_distance", k.grow_distance < 0 ? nlohmann::ordered_json("auto")
-                                                            : nlohmann::ordered_json(k.grow_distance)},
-                      {"voxel_size", k.short_term.voxel_size},
-                      {"lifetime_seconds", k.short_term.lifetime_seconds},
-                      {"min_points", k.short_term.min_points},
-                      {"min_scans", k.short_term.min_scans},
-                      {"max_range", k.short_term.max_range},
-                      {"max_voxels", k.short_term.max_voxels}};
+  j["consistency"] = {
+      {"enabled", k.enabled},
+      {"eps", k.cluster.eps},
+      {"min_neighbours", k.cluster.min_points},
+      {"min_cluster_points", k.min_cluster_points},
+      {"max_cluster_points", k.max_cluster_points},
+      {"max_box_volume", k.max_box_volume},
+      {"max_elongation", k.max_elongation},
+      {"static_overlap", k.static_overlap},
+      {"grow_distance", k.grow_distance < 0 ? nlohmann::ordered_json("auto")
+                                            : nlohmann::ordered_json(k.grow_distance)},
+      {"voxel_size", k.short_term.voxel_size},
+      {"lifetime_seconds", k.short_term.lifetime_seconds},
+      {"min_points", k.short_term.min_points},
+      {"min_scans", k.short_term.min_scans},
+      {"max_range", k.short_term.max_range},
+      {"max_voxels", k.short_term.max_voxels}};
   const StaticMapConfig& sm = l.mapping.map;
   j["static_map"] = {{"resolution", sm.resolution},
                      {"removal_voxel", sm.removal_voxel},

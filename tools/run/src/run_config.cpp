@@ -219,8 +219,7 @@ void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
   if (c.max_elongation < 1.0)
     throw ConfigError(m.where("max_elongation") + ": a ratio of box edges, at least 1");
   c.static_overlap = m.positive("static_overlap", c.static_overlap);
-  if (c.static_overlap > 1.0)
-    throw ConfigError(m.where("static_overlap") + ": a share, at most 1");
+  if (c.static_overlap > 1.0) throw ConfigError(m.where("static_overlap") + ": a share, at most 1");
   if (m.has("grow_distance")) {
     const YAML::Node g = m.raw("grow_distance");
     if (g.IsScalar() && g.Scalar() == "auto") {
@@ -237,8 +236,7 @@ void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
   t.min_points = m.integer("min_points", t.min_points, 1, 100000);
   t.min_scans = m.integer("min_scans", t.min_scans, 1, 64);  // a 64-bit mask of scans
   t.max_range = m.positive("max_range", t.max_range);
-  const long long max_voxels =
-      m.get<long long>("max_voxels", static_cast<long long>(t.max_voxels));
+  const long long max_voxels = m.get<long long>("max_voxels", static_cast<long long>(t.max_voxels));
   if (max_voxels < 1)
     throw ConfigError(m.where("max_voxels") + ": must be an integer >= 1 (got " +
                       std::to_string(max_voxels) + ")");
@@ -256,8 +254,7 @@ void readStaticMap(StrictMap m, StaticMapConfig& c) {
   if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 0.5 || ratio > 4.5)
     throw ConfigError(m.where("removal_voxel") + ": must be 1, 2, 3 or 4 times resolution (got " +
                       std::to_string(c.removal_voxel) + " m)");
-  const long long max_points =
-      m.get<long long>("max_points", static_cast<long long>(c.max_points));
+  const long long max_points = m.get<long long>("max_points", static_cast<long long>(c.max_points));
   if (max_points < 1)
     throw ConfigError(m.where("max_points") + ": must be an integer >= 1 (got " +
                       std::to_string(max_points) + ")");

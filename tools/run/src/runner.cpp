@@ -14,8 +14,8 @@
 #include "stlio/run/label_cloud.hpp"
 #include "stlio/run/output_folder.hpp"
 #include "stlio/run/progress_bar.hpp"
-#include "stlio/run/scan_processor.hpp"
 #include "stlio/run/scan_outputs.hpp"
+#include "stlio/run/scan_processor.hpp"
 #include "stlio/run/topic_selection.hpp"
 
 namespace stlio::run {
@@ -149,9 +149,8 @@ class Session {
 std::string failureOf(const RunSummary& s) {
   if (s.scans_in == 0) return "no point clouds on " + s.topics.points;
   if (s.scans_with_pose == 0 && !s.poses_file.empty())
-    return "the poses of " + s.poses_file + " cover none of the " +
-           std::to_string(s.scans_in) + " scans" +
-           (s.last_message.empty() ? std::string() : ": " + s.last_message);
+    return "the poses of " + s.poses_file + " cover none of the " + std::to_string(s.scans_in) +
+           " scans" + (s.last_message.empty() ? std::string() : ": " + s.last_message);
   if (s.scans_with_pose == 0) {
     if (s.decode_errors == s.scans_in)
       return "none of the " + std::to_string(s.scans_in) + " point clouds could be decoded";
@@ -208,8 +207,7 @@ RunSummary runFrames(const RunOptions& options, RunSummary summary,
   summary.topics.points = options.bag;
   OutputFolder folder(options.out_dir);
   {
-    Session session(options, summary, folder, frames.size(),
-                    ScanProcessor::Source::kFramePoses);
+    Session session(options, summary, folder, frames.size(), ScanProcessor::Source::kFramePoses);
     for (size_t i = 0; i < frames.size(); ++i) {
       try {
         session.onFrame(readBenchmarkFrame(frames[i], i, options.frame_period));
@@ -244,10 +242,9 @@ RunSummary runBag(const RunOptions& options) {
   if (!options.poses_path.empty()) poses = loadPoses(options.poses_path);
   const io::BagReader bag(options.bag);
   const InputConfig& in = summary.config.input;
-  summary.topics =
-      selectTopics(bag.topics(), options.imu_topic.empty() ? in.imu_topic : options.imu_topic,
-                   options.points_topic.empty() ? in.points_topic : options.points_topic,
-                   !poses.has_value());
+  summary.topics = selectTopics(
+      bag.topics(), options.imu_topic.empty() ? in.imu_topic : options.imu_topic,
+      options.points_topic.empty() ? in.points_topic : options.points_topic, !poses.has_value());
   // With given poses the IMU is not used (only counted and its unit checked when there is one).
   if (!poses && summary.topics.imu_messages == 0)
     throw RunError("the IMU topic " + summary.topics.imu + " has no messages");

@@ -116,8 +116,8 @@ void ScanOutputs::writeStaticMap(const StaticMap& map) {
     problems_.push_back("the static map rebuilt from the deltas differs from the saved one (" +
                         std::to_string(rebuilt.points.size()) + " vs " +
                         std::to_string(saved.points.size()) + " points, version " +
-                        std::to_string(rebuilt.version) + " vs " +
-                        std::to_string(saved.version) + ")");
+                        std::to_string(rebuilt.version) + " vs " + std::to_string(saved.version) +
+                        ")");
 }
 
 void ScanOutputs::finish() {

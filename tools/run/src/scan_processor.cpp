@@ -5,8 +5,7 @@
 
 namespace stlio::run {
 
-ScanProcessor::ScanProcessor(const LioConfig& config, Source source,
-                             std::optional<PoseTrack> poses)
+ScanProcessor::ScanProcessor(const LioConfig& config, Source source, std::optional<PoseTrack> poses)
     : source_(source), track_(std::move(poses)) {
   if (source == Source::kGivenPoses && !track_)
     throw std::invalid_argument("ScanProcessor: given poses without a track");

@@ -36,8 +36,8 @@ void TimingCsv::add(const ScanResult& r, uint32_t input_points) {
       r.matched_points, r.iterations, r.degeneracy_rotation, r.degeneracy_position,
       r.condition_rotation, r.condition_position, r.stability.stable, r.stability.unstable,
       r.stability.unreliable, r.stability.searches, r.stability.fits, m.clusters, m.dynamic,
-      m.false_positive, m.too_small, m.outliers, m.noise_points, m.grown_points,
-      m.map_points, toString(r.state));
+      m.false_positive, m.too_small, m.outliers, m.noise_points, m.grown_points, m.map_points,
+      toString(r.state));
   out_ << line;
 }
 

@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "stlio/core/dynamic_detector.hpp"
 #include "stlio/core/imu.hpp"
 #include "stlio/core/imu_init.hpp"
 #include "stlio/core/point_label.hpp"
 #include "stlio/core/scan.hpp"
-#include "stlio/core/dynamic_detector.hpp"
 #include "stlio/core/static_mapping.hpp"
 #include "stlio/core/voxel_map.hpp"
 
@@ -74,8 +74,8 @@ struct ScanResult {
   // limits, else the final label after the spatial consistency check (StaticMapping); all
   // STATIC in mode off.
   std::vector<uint8_t> labels;
-  MapDelta map_delta;            // what this scan changed in the static map
-  StaticMappingCounts mapping;   // clusters and their verdicts, map sizes
+  MapDelta map_delta;           // what this scan changed in the static map
+  StaticMappingCounts mapping;  // clusters and their verdicts, map sizes
   // Degeneracy: smallest eigenvalue of the rotation / position blocks of the update's
   // information matrix (H^T R^-1 H); small = weakly constrained directions.
   double degeneracy_rotation = 0, degeneracy_position = 0;

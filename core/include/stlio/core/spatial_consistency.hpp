@@ -23,13 +23,13 @@ struct SpatialConsistencyConfig {
   bool enabled = true;  // false: unstable points are DYNAMIC as they are
   // On the downsampled unstable points, whose spacing is the downsampling voxel: eps must span it.
   DbscanConfig cluster{1.0, 3};
-  int min_cluster_points = 5;         // raw points; fewer: not an object (UNRELIABLE)
-  int max_cluster_points = 1000000;   // raw points; more: an outlier (UNRELIABLE)
+  int min_cluster_points = 5;        // raw points; fewer: not an object (UNRELIABLE)
+  int max_cluster_points = 1000000;  // raw points; more: an outlier (UNRELIABLE)
   // m^3; a larger box is an outlier. A whole truck is ~90, and a cluster also holds what the
   // 4-D test flags next to the object (100 cut OS1-128 DA from 76 to 66 %).
   double max_box_volume = 400.0;
-  double max_elongation = 10.0;       // longest / middle box edge; above it an outlier
-  double static_overlap = 0.7;        // share of the cluster's voxels static in M_scc: false positive
+  double max_elongation = 10.0;  // longest / middle box edge; above it an outlier
+  double static_overlap = 0.7;   // share of the cluster's voxels static in M_scc: false positive
   // m; 0: off. A confirmed object takes in the UNRELIABLE points this close to it (parts seen
   // for the first time, without history) unless M_scc holds them static. Negative: twice the
   // downsampling voxel (StaticMapping resolves it; spatialConsistencyCheck treats it as off).

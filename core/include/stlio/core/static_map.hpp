@@ -16,8 +16,8 @@
 namespace stlio {
 
 struct StaticMapConfig {
-  double resolution = 0.05;    // m: a point in a cell that already holds one is dropped
-  double removal_voxel = 0.2;  // m: edge of the regions a DYNAMIC point clears, 1-4 x resolution
+  double resolution = 0.05;      // m: a point in a cell that already holds one is dropped
+  double removal_voxel = 0.2;    // m: edge of the regions a DYNAMIC point clears, 1-4 x resolution
   size_t max_points = 50000000;  // hard cap (about 1.5 GB): further points are refused, counted
 };
 
@@ -27,11 +27,11 @@ struct RegionKey {
 };
 
 struct MapDelta {
-  uint64_t version = 0;       // the map's version after this delta: previous + 1
-  double resolution = 0;      // m, the map's cell edge (informative: one point per cell)
-  double removal_voxel = 0;   // m, edge of the removed regions
-  std::vector<RegionKey> removed;       // applied first: every point in these regions goes
-  std::vector<Eigen::Vector3f> added;   // then these are added
+  uint64_t version = 0;                // the map's version after this delta: previous + 1
+  double resolution = 0;               // m, the map's cell edge (informative: one point per cell)
+  double removal_voxel = 0;            // m, edge of the removed regions
+  std::vector<RegionKey> removed;      // applied first: every point in these regions goes
+  std::vector<Eigen::Vector3f> added;  // then these are added
 };
 
 // A full copy: the points in a canonical order (regions sorted by key, within a region in the

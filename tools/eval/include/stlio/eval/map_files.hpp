@@ -11,7 +11,7 @@ namespace stlio::eval {
 // Throws std::runtime_error naming the file: unreadable PCD, no intensity field in the ground
 // truth, an intensity other than 0 or 1.
 // `output_to_gt`, when given, moves the output map into the ground truth's frame first.
-MapMetrics evaluateMapFiles(const std::string& output_pcd, const std::string& gt_pcd,
-                            double radius, const Eigen::Isometry3d* output_to_gt = nullptr);
+MapMetrics evaluateMapFiles(const std::string& output_pcd, const std::string& gt_pcd, double radius,
+                            const Eigen::Isometry3d* output_to_gt = nullptr);
 
 }  // namespace stlio::eval

@@ -12,7 +12,7 @@ namespace stlio::eval {
 
 struct MapMetrics {
   double radius = 0.0;
-  bool aligned = false;  // the output was moved into the ground truth's frame first
+  bool aligned = false;            // the output was moved into the ground truth's frame first
   std::string alignment = "none";  // how: umeyama, first_pose (straight path) or none
   size_t output_points = 0;
   size_t gt_points = 0;

@@ -43,7 +43,7 @@ struct TrajectoryMetrics {
   // est -> gt placing the first matched estimate on its ground truth: defined also for straight
   // paths (where Umeyama leaves the roll about the line open), the frame the runner's map is in.
   Eigen::Isometry3d first_pose_alignment = Eigen::Isometry3d::Identity();
-  double end_drift = 0.0;             // m, final position error with only the first poses aligned
+  double end_drift = 0.0;  // m, final position error with only the first poses aligned
   double end_drift_percent = 0.0;
   RelativeError rpe;
 

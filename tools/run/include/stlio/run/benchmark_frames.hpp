@@ -17,7 +17,7 @@ std::vector<std::string> listBenchmarkFrames(const std::string& dir);
 
 struct BenchmarkFrame {
   Scan scan;  // the points in the sensor frame of the viewpoint, all at the frame's time
-  io::PointCloud2Message label_cloud;   // for outputs.bag: the frame's points as stored (world)
+  io::PointCloud2Message label_cloud;  // for outputs.bag: the frame's points as stored (world)
   Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();  // the VIEWPOINT
 };
 

@@ -20,13 +20,13 @@ struct StageSamples {  // per processed scan, ms
 
 // The static map at the end of the run, and whether the deltas alone rebuilt it exactly.
 struct StaticMapSummary {
-  bool written = false;         // static_map.pcd
-  uint64_t points = 0;          // in the saved map
-  uint64_t version = 0;         // of the saved map (one per scan with a pose)
-  uint64_t deltas = 0;          // deltas applied to the replica
-  uint64_t added_points = 0;    // over all deltas
-  uint64_t removed_regions = 0;  // over all deltas
-  uint64_t refused_points = 0;  // at the map's cap
+  bool written = false;            // static_map.pcd
+  uint64_t points = 0;             // in the saved map
+  uint64_t version = 0;            // of the saved map (one per scan with a pose)
+  uint64_t deltas = 0;             // deltas applied to the replica
+  uint64_t added_points = 0;       // over all deltas
+  uint64_t removed_regions = 0;    // over all deltas
+  uint64_t refused_points = 0;     // at the map's cap
   bool replica_identical = false;  // the map rebuilt from the deltas equals the saved one
 };
 

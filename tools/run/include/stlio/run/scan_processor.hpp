@@ -20,8 +20,8 @@ class ScanProcessor {
   void addScan(Scan scan);
   // kFramePoses: a scan whose points all share one time and one body pose.
   void addFrame(const Scan& scan, const Eigen::Isometry3d& world_T_body);
-  std::vector<ScanResult> takeReady();   // results that can be had now, in scan order
-  std::vector<ScanResult> flush();       // the rest, at the end of the input
+  std::vector<ScanResult> takeReady();  // results that can be had now, in scan order
+  std::vector<ScanResult> flush();      // the rest, at the end of the input
   const StaticMap& staticMap() const;
   Source source() const { return source_; }
 
