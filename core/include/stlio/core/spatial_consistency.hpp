@@ -5,7 +5,8 @@
 // an object, or whose box is too big or too elongated to be one, is not confirmed (UNRELIABLE).
 // The others are compared with the short-term static map M_scc: a cluster whose voxels were
 // mostly static lately is a false positive (a surface seen anew, a change of scan pattern) and
-// returns to STATIC; otherwise it is DYNAMIC.
+// returns to STATIC; otherwise it is DYNAMIC, and takes in the UNRELIABLE points within
+// grow_distance of it that M_scc does not hold static (parts seen for the first time).
 //
 // The overlap is counted on the cluster's own M_scc voxels, not on its box volume: a box around
 // a car also holds the road under it, which is static and would make every car look static.
