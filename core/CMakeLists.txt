@@ -24,6 +24,7 @@ add_library(stlio_core STATIC
   src/dynamic_detector.cpp
   src/pose_track.cpp
   src/range_mask.cpp
+  src/scan_mapping.cpp
   src/posed_mapping.cpp
   src/short_term_static_map.cpp
   src/static_map.cpp

@@ -1,8 +1,9 @@
 #include "stlio/core/lio.hpp"
 
 #include <algorithm>
-#include <chrono>
 
+#include "scan_mapping.hpp"
+#include "stage_clock.hpp"
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/iekf_update.hpp"
 #include "stlio/core/imu_propagation.hpp"
@@ -13,11 +14,6 @@
 
 namespace stlio {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 Matrix18d initialCovariance() {
   Vector18d d;
@@ -252,15 +248,8 @@ struct Lio::Impl {
     }
     result.times.map_update = msSince(t0);
 
-    t0 = Clock::now();
-    StaticMappingOutput mapped =
-        mapping.process(scan.end_time, pose, body, ds, config.downsample_voxel,
-                        dynamic ? &detector.stability() : nullptr);
-    for (size_t i = 0; i < scan.points.size(); ++i)
-      result.labels[scan.points[i].index] = mapped.labels[i];
-    result.map_delta = std::move(mapped.delta);
-    result.mapping = mapped.counts;
-    result.times.mapping = msSince(t0);
+    mapScan(mapping, scan, pose, body, ds, config.downsample_voxel,
+            dynamic ? &detector.stability() : nullptr, result);
     result.has_pose = true;
     result.world_T_body = pose;
     result.velocity = state.velocity;

@@ -1,20 +1,13 @@
 #include "stlio/core/posed_mapping.hpp"
 
 #include <algorithm>
-#include <chrono>
 
+#include "scan_mapping.hpp"
+#include "stage_clock.hpp"
 #include "stlio/core/range_mask.hpp"
 #include "stlio/core/voxel_downsample.hpp"
 
 namespace stlio {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-}  // namespace
 
 struct PosedMapping::Impl {
   LioConfig config;
@@ -80,15 +73,8 @@ struct PosedMapping::Impl {
       result.times.map_update = msSince(t0);
     }
 
-    t0 = Clock::now();
-    StaticMappingOutput mapped =
-        mapping.process(scan.end_time, *end_pose, body, ds, config.downsample_voxel,
-                        dynamic ? &detector.stability() : nullptr);
-    for (size_t i = 0; i < scan.points.size(); ++i)
-      result.labels[scan.points[i].index] = mapped.labels[i];
-    result.map_delta = std::move(mapped.delta);
-    result.mapping = mapped.counts;
-    result.times.mapping = msSince(t0);
+    mapScan(mapping, scan, *end_pose, body, ds, config.downsample_voxel,
+            dynamic ? &detector.stability() : nullptr, result);
     result.has_pose = true;
     result.world_T_body = *end_pose;
     result.pose_cov.setZero();  // given, not estimated

@@ -99,6 +99,14 @@ void readRegistration(StrictMap m, LioConfig& c) {
   m.finish();
 }
 
+// A size or cap: an integer >= 1, wider than StrictMap::integer's int.
+size_t count(StrictMap& m, const std::string& key, size_t fallback) {
+  const long long v = m.get<long long>(key, static_cast<long long>(fallback));
+  if (v < 1)
+    throw ConfigError(m.where(key) + ": must be an integer >= 1 (got " + std::to_string(v) + ")");
+  return static_cast<size_t>(v);
+}
+
 void readMap(StrictMap m, VoxelMapConfig& c) {
   c.voxel_size = m.positive("voxel_size", c.voxel_size);
   c.max_layer = m.integer("max_layer", c.max_layer, 0, 8);
@@ -106,11 +114,7 @@ void readMap(StrictMap m, VoxelMapConfig& c) {
   c.planarity_threshold = m.positive("planarity_threshold", c.planarity_threshold);
   c.max_points_per_plane =
       m.integer("max_points_per_plane", c.max_points_per_plane, c.min_points_to_fit, 100000000);
-  const long long max_voxels = m.get<long long>("max_voxels", static_cast<long long>(c.max_voxels));
-  if (max_voxels < 1)
-    throw ConfigError(m.where("max_voxels") + ": must be an integer >= 1 (got " +
-                      std::to_string(max_voxels) + ")");
-  c.max_voxels = static_cast<size_t>(max_voxels);
+  c.max_voxels = count(m, "max_voxels", c.max_voxels);
   c.sigma_gate = m.positive("sigma_gate", c.sigma_gate);
   m.finish();
 }
@@ -236,11 +240,7 @@ void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
   t.min_points = m.integer("min_points", t.min_points, 1, 100000);
   t.min_scans = m.integer("min_scans", t.min_scans, 1, 64);  // a 64-bit mask of scans
   t.max_range = m.positive("max_range", t.max_range);
-  const long long max_voxels = m.get<long long>("max_voxels", static_cast<long long>(t.max_voxels));
-  if (max_voxels < 1)
-    throw ConfigError(m.where("max_voxels") + ": must be an integer >= 1 (got " +
-                      std::to_string(max_voxels) + ")");
-  t.max_voxels = static_cast<size_t>(max_voxels);
+  t.max_voxels = count(m, "max_voxels", t.max_voxels);
   m.finish();
 }
 
@@ -254,11 +254,7 @@ void readStaticMap(StrictMap m, StaticMapConfig& c) {
   if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 0.5 || ratio > 4.5)
     throw ConfigError(m.where("removal_voxel") + ": must be 1, 2, 3 or 4 times resolution (got " +
                       std::to_string(c.removal_voxel) + " m)");
-  const long long max_points = m.get<long long>("max_points", static_cast<long long>(c.max_points));
-  if (max_points < 1)
-    throw ConfigError(m.where("max_points") + ": must be an integer >= 1 (got " +
-                      std::to_string(max_points) + ")");
-  c.max_points = static_cast<size_t>(max_points);
+  c.max_points = count(m, "max_points", c.max_points);
   m.finish();
 }
 
