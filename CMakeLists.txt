@@ -25,7 +25,9 @@ target_compile_options(stlio_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
+add_subdirectory(idl)
 add_subdirectory(core)
+add_subdirectory(daemon)
 add_subdirectory(tools)
 
 if(STLIO_BUILD_TESTS)

@@ -1,0 +1,44 @@
+#pragma once
+// How each plain message maps to its generated C type (idl/). Writing builds a C sample that
+// points into the message's own buffers (nothing copied), valid for the one dds_write call.
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <string>
+
+#include "nav_msgs.h"
+#include "sensor_msgs.h"
+#include "stlio/dds/stlio_messages.hpp"
+#include "stlio/io/messages.hpp"
+#include "stlio_msgs.h"
+
+namespace stlio::dds {
+
+template <class Message>
+struct Wire;
+
+#define STLIO_WIRE(Message, CType)                          \
+  template <>                                                \
+  struct Wire<Message> {                                     \
+    using Sample = CType;                                    \
+    static const dds_topic_descriptor_t* descriptor();       \
+    static Message fromDds(const Sample& sample);            \
+    static dds_return_t write(dds_entity_t writer, const Message& message); \
+  }
+
+STLIO_WIRE(io::ImuMessage, sensor_msgs_msg_dds__Imu_);
+STLIO_WIRE(io::PointCloud2Message, sensor_msgs_msg_dds__PointCloud2_);
+STLIO_WIRE(io::OdometryMessage, nav_msgs_msg_dds__Odometry_);
+STLIO_WIRE(ScanLabelsMessage, stlio_msgs_msg_dds__ScanLabels_);
+STLIO_WIRE(MapDeltaMessage, stlio_msgs_msg_dds__MapDelta_);
+STLIO_WIRE(MapSnapshotMessage, stlio_msgs_msg_dds__MapSnapshot_);
+STLIO_WIRE(StatusMessage, stlio_msgs_msg_dds__Status_);
+#undef STLIO_WIRE
+
+// Shared by both wire files.
+io::Header headerFromDds(const std_msgs_msg_dds__Header_& header);
+std_msgs_msg_dds__Header_ headerToDds(const io::Header& header);  // points into `header`
+inline char* cString(const std::string& text) { return const_cast<char*>(text.c_str()); }
+inline std::string fromCString(const char* text) { return text ? std::string(text) : std::string(); }
+
+}  // namespace stlio::dds

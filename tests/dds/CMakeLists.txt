@@ -1,0 +1,4 @@
+# DDS tests run on loopback only, whatever the caller's environment says.
+set(STLIO_DDS_TEST_ENV "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+stlio_add_test(test_dds SOURCES test_dds_wire.cpp LIBS stlio_dds
+               PROPERTIES ENVIRONMENT "${STLIO_DDS_TEST_ENV}")
