@@ -6,6 +6,7 @@ add_library(stlio_dds STATIC
   src/wire_ros.cpp
   src/wire_stlio.cpp
   src/endpoint.cpp
+  src/scan_facts.cpp
 )
 target_include_directories(stlio_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -10,9 +10,18 @@ int64_t secondsToNs(double seconds) {
   return static_cast<int64_t>(whole) * 1000000000 + std::llround(fraction * 1e9);
 }
 
+// ROS index i (x y z rx ry rz) is core index kFromRos[i] (rx ry rz x y z).
+constexpr int kFromRos[6] = {3, 4, 5, 0, 1, 2};
+
+Eigen::Matrix<double, 6, 6> corePoseCovariance(const std::array<double, 36>& ros_cov) {
+  Eigen::Matrix<double, 6, 6> out;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) out(kFromRos[i], kFromRos[j]) = ros_cov[i * 6 + j];
+  }
+  return out;
+}
+
 std::array<double, 36> rosPoseCovariance(const Eigen::Matrix<double, 6, 6>& rot_pos_cov) {
-  // ROS index i (x y z rx ry rz) reads core index kFromRos[i] (rx ry rz x y z).
-  constexpr int kFromRos[6] = {3, 4, 5, 0, 1, 2};
   std::array<double, 36> out{};
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) out[i * 6 + j] = rot_pos_cov(kFromRos[i], kFromRos[j]);

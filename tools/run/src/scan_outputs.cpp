@@ -44,7 +44,7 @@ void ScanOutputs::flushUndecodedFront() {
   }
 }
 
-void ScanOutputs::addResult(const ScanResult& result) {
+void ScanOutputs::addResult(const ScanResult& result, const io::OdometryMessage* odometry) {
   // Results come in input order; an input without its result would be a core bug, reported and
   // written unlabelled rather than mislabelled with another scan's labels.
   while (!pending_.empty() && pending_.front().decoded &&
@@ -72,9 +72,14 @@ void ScanOutputs::addResult(const ScanResult& result) {
   timing_.add(result, labelPointCount(scan.cloud));
   if (result.has_pose) {
     ++summary_.scans_with_pose;
-    const io::OdometryMessage odom = toOdometry(result, frames_);
+    const io::OdometryMessage odom = odometry ? *odometry : toOdometry(result, frames_);
     bag_.write(kOdometryTopic, odom.header.stamp_ns, odom);
-    poses_.push_back(toStampedPose(result));
+    io::StampedPose pose = toStampedPose(result);
+    if (odometry) {
+      pose.position = odometry->position;
+      pose.orientation = odometry->orientation;
+    }
+    poses_.push_back(pose);
     applyDelta(result.map_delta);
   } else {
     ++summary_.scans_without_pose;
@@ -97,7 +102,10 @@ void ScanOutputs::applyDelta(const MapDelta& delta) {
 }
 
 void ScanOutputs::writeStaticMap(const StaticMap& map) {
-  const MapSnapshot saved = map.snapshot();
+  writeStaticMap(map.snapshot(), map.refusedPoints());
+}
+
+void ScanOutputs::writeStaticMap(const MapSnapshot& saved, size_t refused_points) {
   std::vector<io::PcdPoint> points(saved.points.size());
   for (size_t i = 0; i < points.size(); ++i)
     points[i] = {saved.points[i].x(), saved.points[i].y(), saved.points[i].z(), 0.f};
@@ -106,7 +114,7 @@ void ScanOutputs::writeStaticMap(const StaticMap& map) {
   m.written = true;
   m.points = saved.points.size();
   m.version = saved.version;
-  m.refused_points = map.refusedPoints();
+  m.refused_points = refused_points;
   const MapSnapshot rebuilt = replica_.snapshot();
   m.replica_identical = !replica_broken_ && rebuilt.version == saved.version &&
                         rebuilt.resolution == saved.resolution &&

@@ -20,6 +20,8 @@ int64_t secondsToNs(double seconds);
 // block order: the blocks are swapped, nothing else changes. The rotation block stays the core's
 // error convention (R_true = R Exp(delta), i.e. about the body axes), as FAST-LIO publishes it.
 std::array<double, 36> rosPoseCovariance(const Eigen::Matrix<double, 6, 6>& rot_pos_cov);
+// Its inverse (the DDS recorder rebuilds the core's covariance from the odometry).
+Eigen::Matrix<double, 6, 6> corePoseCovariance(const std::array<double, 36>& ros_cov);
 
 // Header stamp = result.time (the scan's last point), frames from the config. Twist in the child
 // (body) frame as ROS defines it: the world-frame velocity rotated into the body. The twist

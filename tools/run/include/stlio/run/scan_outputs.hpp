@@ -29,13 +29,17 @@ class ScanOutputs {
 
   // An input scan, in arrival order: `decoded` false when the estimator will never see it.
   void addInput(io::PointCloud2Message label_cloud, bool decoded);
-  // The estimator's result for the oldest decoded input scan.
-  void addResult(const ScanResult& result);
+  // The estimator's result for the oldest decoded input scan. `odometry`: the message to write
+  // instead of one made from the result (the DDS recorder passes the one it received, so that
+  // its files match the runner's bit for bit; a quaternion does not survive a rotation matrix).
+  void addResult(const ScanResult& result, const io::OdometryMessage* odometry = nullptr);
   // Writes what is still queued (no result will come) and closes the files (still .part).
   void finish();
   // Writes static_map.pcd (.part) from the estimator's final map and compares it with the map
   // rebuilt from the results' deltas alone (summary.static_map.replica_identical).
   void writeStaticMap(const StaticMap& map);
+  // The same from a map held elsewhere (the DDS recorder's, rebuilt from snapshot and deltas).
+  void writeStaticMap(const MapSnapshot& saved, size_t refused_points);
   // Set when a result could not be paired with an input scan by stamp (a core bug).
   const std::vector<std::string>& problems() const { return problems_; }
 

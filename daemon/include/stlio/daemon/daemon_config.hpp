@@ -1,0 +1,51 @@
+#pragma once
+// stliod's configuration (config/stliod.yaml, documented in daemon/README.md): the sensor YAML
+// of the offline runner (same file, same keys) plus the DDS side, the pipeline's queues and the
+// state folder. Parsed strictly: unknown keys and bad values are errors naming the key path.
+#include <cstdint>
+#include <string>
+
+#include "stlio/run/run_config.hpp"
+
+namespace stlio::daemon {
+
+struct Topics {
+  std::string imu = "rt/imu";
+  std::string points = "rt/points";
+  std::string odometry = "rt/stlio/odometry";
+  std::string labels = "rt/stlio/labels";
+  std::string map_delta = "rt/stlio/map_delta";
+  std::string map_snapshot = "rt/stlio/map_snapshot";
+  std::string status = "rt/stlio/status";
+};
+
+struct DdsConfig {
+  uint32_t domain = 0;         // ROS_DOMAIN_ID
+  bool input_reliable = false; // false: BEST_EFFORT, what ROS drivers publish (matches both)
+  int input_depth = 5;         // KEEP_LAST depth of the input readers' histories
+  Topics topics;
+};
+
+struct QueueConfig {
+  int imu = 8192;   // IMU samples
+  int clouds = 4;   // raw clouds waiting for the decoder
+  int scans = 2;    // decoded scans waiting for the estimator (scans beyond are dropped)
+  int outputs = 64; // results waiting for the publisher
+};
+
+struct DaemonConfig {
+  std::string sensor_path;  // the sensor YAML, resolved against the daemon config's folder
+  run::RunConfig sensor;
+  DdsConfig dds;
+  QueueConfig queues;
+  double status_period = 1.0;    // s between status messages
+  double snapshot_period = 5.0;  // s between static-map snapshots
+  int delta_history = 200;       // map deltas kept for late joiners (TRANSIENT_LOCAL)
+  std::string state_dir;         // where SIGTERM writes static_map.pcd and trajectory.tum
+};
+
+// `origin` names the text in messages and resolves a relative sensor path. Throws ConfigError.
+DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& origin);
+DaemonConfig loadDaemonConfig(const std::string& path);
+
+}  // namespace stlio::daemon

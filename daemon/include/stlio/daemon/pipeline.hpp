@@ -1,0 +1,89 @@
+#pragma once
+// stliod's per-scan path: four stages on their own threads, joined by bounded lock-free
+// single-producer / single-consumer queues (moodycamel::ReaderWriterQueue); no mutex anywhere.
+//
+//   pushImu (IMU reader's callback) ───────────────────────────┐
+//   pushCloud (cloud reader's callback) → [clouds] → decode → [scans] → estimate → [outputs] → publish
+//
+// IMU is never dropped: its queue holds many seconds and the estimator takes it before anything
+// else. When the estimator falls behind, whole scans are dropped by one policy, "drop newest":
+// a decoded scan that finds the estimator's queue full is dropped and counted (the scan_index of
+// the labels shows the gap). Every accepted scan gets exactly one output, in input order:
+// undecodable ones too (all FILTERED, with the reason). stop() drains every queue.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "stlio/core/lio.hpp"
+#include "stlio/dds/stlio_messages.hpp"
+#include "stlio/io/messages.hpp"
+#include "stlio/io/point_cloud_decode.hpp"
+
+namespace stlio::daemon {
+
+using SteadyTime = std::chrono::steady_clock::time_point;
+
+struct PipelineConfig {
+  LioConfig lio;
+  io::CloudDecodeOptions decode;
+  AccelUnit accel_unit = AccelUnit::kMetersPerSecondSquared;
+  size_t imu_queue = 8192;   // IMU samples (40 s at 200 Hz): never expected to fill
+  size_t cloud_queue = 4;    // raw clouds waiting for the decoder
+  size_t scan_queue = 2;     // decoded scans waiting for the estimator: the drop point
+  size_t output_queue = 64;  // results waiting for the publisher
+  double status_period = 1.0;  // s between status reports
+};
+
+// What became of one accepted input scan, handed to the sink in input order.
+struct ScanOutput {
+  io::Header header;        // the input's
+  uint64_t scan_index = 0;  // accepted scans before this one (dropped ones included)
+  uint32_t input_points = 0;
+  bool decoded = true;               // false: decode_error says why; no result comes
+  std::optional<ScanResult> result;  // empty when not decoded (or never answered)
+  std::string decode_error;
+  double decode_ms = 0;
+  SteadyTime arrival;  // when the cloud's callback took it
+};
+
+// Called on the publish thread only.
+class ScanSink {
+ public:
+  virtual ~ScanSink() = default;
+  virtual void onScan(const ScanOutput& output, SteadyTime now) = 0;
+  virtual void onStatus(const dds::StatusMessage& status) = 0;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const PipelineConfig& config, ScanSink& sink);
+  ~Pipeline();  // stop()
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  // Each called from one thread only (the reader's callback), never blocking.
+  void pushImu(io::ImuMessage&& imu);
+  void pushCloud(io::PointCloud2Message&& cloud);
+
+  // Stops taking input, processes and publishes everything accepted, joins the threads.
+  void stop();
+  // Safe to change while running (SIGHUP).
+  void setStatusPeriod(double seconds);
+
+  struct Counters {
+    uint64_t imu_received = 0, imu_rejected = 0, imu_overflows = 0;
+    uint64_t scans_received = 0, scans_dropped = 0, scans_rejected = 0, scans_published = 0;
+  };
+  Counters counters() const;
+  // Seconds since each stage thread last came round its loop (the watchdog's health check).
+  double stalestStageSeconds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace stlio::daemon

@@ -1,0 +1,120 @@
+#include "stlio/daemon/dds_publisher.hpp"
+
+#include <filesystem>
+
+#include "stlio/dds/dds_error.hpp"
+#include "stlio/dds/scan_facts.hpp"
+#include "stlio/io/pcd.hpp"
+#include "stlio/run/odometry_output.hpp"
+
+namespace stlio::daemon {
+namespace {
+
+double msSince(SteadyTime t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Writes with `write(temporary path)` then renames over `path`.
+template <class Write>
+void writeAtomically(const std::string& path, const Write& write) {
+  const std::string part = path + ".part";
+  write(part);
+  std::error_code ec;
+  std::filesystem::rename(part, path, ec);
+  if (ec) throw std::runtime_error("cannot rename '" + part + "' to '" + path + "': " + ec.message());
+}
+
+}  // namespace
+
+DdsPublisher::DdsPublisher(const dds::Participant& participant, const DaemonConfig& config)
+    : frames_(config.sensor.output),
+      snapshot_period_(config.snapshot_period),
+      odometry_(participant, config.dds.topics.odometry, dds::reliableQos(10)),
+      labels_(participant, config.dds.topics.labels, dds::reliableQos(10)),
+      deltas_(participant, config.dds.topics.map_delta,
+              dds::latchedQos(config.delta_history)),
+      snapshots_(participant, config.dds.topics.map_snapshot, dds::latchedQos(1)),
+      status_(participant, config.dds.topics.status, dds::reliableQos(5)) {}
+
+template <class W, class M>
+void DdsPublisher::tryWrite(W& writer, const M& message) {
+  try {
+    writer.write(message);
+  } catch (const dds::DdsError& e) {
+    ++write_failures_;  // a subscriber too slow for RELIABLE: reported on status, not fatal
+    last_write_error_ = e.what();
+  }
+}
+
+void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
+  dds::ScanLabelsMessage labels;
+  labels.header = out.header;
+  labels.scan_index = out.scan_index;
+  labels.facts.decode_ms = out.decode_ms;
+  if (out.result) {
+    const ScanResult& r = *out.result;
+    labels.state = dds::trackingState(r.state);
+    labels.has_pose = r.has_pose;
+    labels.facts = dds::factsOf(r);
+    labels.facts.decode_ms = out.decode_ms;
+    labels.labels = r.labels;
+    if (r.has_pose) {
+      const io::OdometryMessage odom = run::toOdometry(r, frames_);
+      tryWrite(odometry_, odom);
+      dds::MapDeltaMessage delta;
+      delta.header = {odom.header.stamp_ns, frames_.odom_frame};
+      delta.delta = r.map_delta;
+      tryWrite(deltas_, delta);
+      if (!map_broken_) {
+        try {
+          map_.apply(r.map_delta);
+        } catch (const std::runtime_error& e) {
+          map_broken_ = true;  // a core bug; snapshots stop rather than lie
+          last_write_error_ = std::string("static map deltas do not chain: ") + e.what();
+        }
+      }
+      trajectory_.push_back(run::toStampedPose(r));
+      if (!map_broken_ && r.time - last_snapshot_time_ >= snapshot_period_) {
+        last_snapshot_time_ = r.time;
+        publishSnapshot(delta.header);
+      }
+    }
+  } else {
+    labels.facts.message = out.decode_error.empty() ? "no result from the estimator"
+                                                    : "not decoded: " + out.decode_error;
+  }
+  // Labels of the wrong length (a core bug) or of an unprocessed scan: every point FILTERED.
+  if (labels.labels.size() != out.input_points) labels.labels.assign(out.input_points, kFiltered);
+  labels.facts.latency_ms = msSince(out.arrival);
+  tryWrite(labels_, labels);
+}
+
+void DdsPublisher::publishSnapshot(const io::Header& header) {
+  dds::MapSnapshotMessage snap;
+  snap.header = header;
+  snap.snapshot = map_.snapshot();
+  tryWrite(snapshots_, snap);
+}
+
+void DdsPublisher::onStatus(const dds::StatusMessage& status) {
+  dds::StatusMessage s = status;
+  if (write_failures_ > 0 && s.message.empty())
+    s.message = std::to_string(write_failures_) + " writes failed; last: " + last_write_error_;
+  tryWrite(status_, s);
+}
+
+void DdsPublisher::writeStateFiles(const std::string& dir) const {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create the state folder '" + dir + "': " + ec.message());
+  const MapSnapshot snap = map_.snapshot();
+  std::vector<io::PcdPoint> points(snap.points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    points[i] = {snap.points[i].x(), snap.points[i].y(), snap.points[i].z(), 0.f};
+  writeAtomically(dir + "/static_map.pcd",
+                  [&](const std::string& path) { io::writePcd(path, points); });
+  writeAtomically(dir + "/trajectory.tum",
+                  [&](const std::string& path) { io::writeTum(path, trajectory_); });
+}
+
+}  // namespace stlio::daemon

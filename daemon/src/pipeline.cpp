@@ -1,0 +1,367 @@
+#include "stlio/daemon/pipeline.hpp"
+
+#include <readerwriterqueue/readerwriterqueue.h>
+
+#include <cmath>
+#include <deque>
+#include <thread>
+
+#include "latency_window.hpp"
+#include "stlio/dds/scan_facts.hpp"
+#include "stlio/io/imu_convert.hpp"
+
+namespace stlio::daemon {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using moodycamel::ReaderWriterQueue;
+using Semaphore = moodycamel::spsc_sema::LightweightSemaphore;
+
+double msBetween(SteadyTime a, SteadyTime b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+struct RawCloud {
+  io::PointCloud2Message message;
+  SteadyTime arrival;
+  uint64_t index = 0;
+};
+
+struct DecodedScan {
+  ScanOutput output;        // everything but the result
+  std::optional<Scan> scan;  // empty: not decoded
+};
+
+// Input points of a cloud, also when its layout is unreadable (then width x height when the data
+// could hold them at one byte each, else 0): the length of its labels.
+uint32_t inputPointCount(const io::PointCloud2Message& m) {
+  const uint64_t count = uint64_t{m.width} * m.height;
+  return count <= m.data.size() ? static_cast<uint32_t>(count) : 0u;
+}
+
+bool finite(const io::ImuMessage& m) {
+  return std::isfinite(m.angular_velocity.sum()) && std::isfinite(m.linear_acceleration.sum());
+}
+
+
+}  // namespace
+
+struct Pipeline::Impl {
+  Impl(const PipelineConfig& c, ScanSink& s)
+      : config(c),
+        sink(s),
+        imu_queue(c.imu_queue),
+        cloud_queue(c.cloud_queue),
+        scan_queue(c.scan_queue),
+        output_queue(c.output_queue),
+        status_period(c.status_period) {
+    for (auto& h : heartbeat_ns) h = nowNs();
+    decode_thread = std::thread([this] { decodeLoop(); });
+    estimate_thread = std::thread([this] { estimateLoop(); });
+    publish_thread = std::thread([this] { publishLoop(); });
+  }
+
+  // --- decode stage
+  void decodeLoop() {
+    for (;;) {
+      heartbeat_ns[0] = nowNs();
+      RawCloud raw;
+      if (cloud_queue.try_dequeue(raw)) {
+        decodeOne(std::move(raw));
+        continue;
+      }
+      if (!accepting && cloud_queue.size_approx() == 0) break;
+      decode_wake.wait(100000);
+    }
+    decode_done = true;
+    estimate_wake.signal();
+  }
+
+  void decodeOne(RawCloud raw) {
+    DecodedScan d;
+    d.output.header = raw.message.header;
+    d.output.scan_index = raw.index;
+    d.output.input_points = inputPointCount(raw.message);
+    d.output.arrival = raw.arrival;
+    try {
+      d.scan = io::decodePointCloud2(raw.message, config.decode);
+    } catch (const io::DecodeError& e) {
+      d.output.decoded = false;
+      d.output.decode_error = e.what();
+      ++scans_rejected;
+    }
+    d.output.decode_ms = msBetween(raw.arrival, Clock::now());
+    // Drop newest: the estimator is behind by a full queue. Undecodable scans are never dropped
+    // (they cost nothing downstream and their labels say why they were not used).
+    if (!scan_queue.try_enqueue(std::move(d))) {
+      ++scans_dropped;
+      return;
+    }
+    estimate_wake.signal();
+  }
+
+  // --- estimate stage
+  void estimateLoop() {
+    Lio lio(config.lio);
+    std::deque<ScanOutput> in_flight;  // accepted scans without their result yet, input order
+    for (;;) {
+      heartbeat_ns[1] = nowNs();
+      const bool upstream_done = decode_done;  // read before draining: nothing comes after
+      bool worked = false;
+      io::ImuMessage imu;
+      while (imu_queue.try_dequeue(imu)) {
+        worked = true;
+        lio.addImu(io::toImuSample(imu, config.accel_unit));
+      }
+      DecodedScan d;
+      while (scan_queue.try_dequeue(d)) {
+        worked = true;
+        if (d.scan) lio.addScan(std::move(*d.scan));
+        in_flight.push_back(std::move(d.output));
+      }
+      while (lio.ready()) {
+        worked = true;
+        attach(in_flight, lio.processNext());
+      }
+      emitUndecodedFront(in_flight);
+      if (upstream_done && !accepting && imu_queue.size_approx() == 0 &&
+          scan_queue.size_approx() == 0)
+        break;
+      if (!worked) estimate_wake.wait(100000);
+    }
+    for (ScanResult& r : lio.flush()) attach(in_flight, std::move(r));
+    while (!in_flight.empty()) {  // inputs the estimator never answered: a core bug, still out
+      emit(std::move(in_flight.front()));
+      in_flight.pop_front();
+    }
+    estimate_done = true;
+    publish_wake.signal();
+  }
+
+  void attach(std::deque<ScanOutput>& in_flight, ScanResult result) {
+    emitUndecodedFront(in_flight);
+    while (!in_flight.empty() && in_flight.front().header.stamp_ns != result.header_stamp_ns) {
+      emit(std::move(in_flight.front()));  // unanswered: published without a result
+      in_flight.pop_front();
+      emitUndecodedFront(in_flight);
+    }
+    if (in_flight.empty()) return;
+    ScanOutput out = std::move(in_flight.front());
+    in_flight.pop_front();
+    out.result = std::move(result);
+    emit(std::move(out));
+    emitUndecodedFront(in_flight);
+  }
+
+  void emitUndecodedFront(std::deque<ScanOutput>& in_flight) {
+    while (!in_flight.empty() && !in_flight.front().decoded) {
+      emit(std::move(in_flight.front()));
+      in_flight.pop_front();
+    }
+  }
+
+  void emit(ScanOutput out) {
+    // The publisher is never expected to lag 64 scans behind; if it does, outputs wait here
+    // rather than being lost (the estimator's queue then fills and drops by policy).
+    while (!output_queue.try_enqueue(std::move(out))) {
+      publish_wake.signal();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    publish_wake.signal();
+  }
+
+  // --- publish stage
+  void publishLoop() {
+    SteadyTime next_status = Clock::now();
+    for (;;) {
+      heartbeat_ns[2] = nowNs();
+      const bool upstream_done = estimate_done;
+      ScanOutput out;
+      while (output_queue.try_dequeue(out)) publishOne(out);
+      const SteadyTime now = Clock::now();
+      if (now >= next_status) {
+        publishStatus(now);
+        next_status = now + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(status_period.load()));
+      }
+      if (upstream_done && output_queue.size_approx() == 0) break;
+      publish_wake.wait(50000);
+    }
+    publishStatus(Clock::now(), "stopping");
+  }
+
+  void publishOne(const ScanOutput& out) {
+    const SteadyTime start = Clock::now();
+    sink.onScan(out, start);
+    const SteadyTime end = Clock::now();
+    ++scans_published;
+    ++period_scans;
+    decode_latency.add(out.decode_ms);
+    if (out.result) {
+      estimate_latency.add(out.result->times.total());
+      last_condition_rotation = out.result->condition_rotation;
+      last_condition_position = out.result->condition_position;
+      state = dds::trackingState(out.result->state);
+      if (out.result->has_pose) {
+        ++period_odometry;
+        map_version = out.result->map_delta.version;
+        map_points = out.result->mapping.map_points;
+      }
+      if (!out.result->message.empty()) last_message = out.result->message;
+    } else {
+      last_message = "scan stamped " + std::to_string(out.header.stamp_ns) +
+                     " ns not decoded: " + out.decode_error;
+    }
+    publish_latency.add(msBetween(start, end));
+    end_to_end_latency.add(msBetween(out.arrival, end));
+  }
+
+  void publishStatus(SteadyTime now, const char* forced_state = nullptr) {
+    const double period = std::max(1e-3, msBetween(last_status, now) * 1e-3);
+    dds::StatusMessage s;
+    s.header.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
+    s.state = forced_state ? forced_state : dds::toString(state);
+    s.message = last_message;
+    s.uptime_s = msBetween(started, now) * 1e-3;
+    const uint64_t imu = imu_received, scans = scans_received;
+    s.imu_rate_hz = static_cast<double>(imu - period_imu_mark) / period;
+    s.points_rate_hz = static_cast<double>(scans - period_scan_mark) / period;
+    s.odometry_rate_hz = static_cast<double>(period_odometry) / period;
+    period_imu_mark = imu;
+    period_scan_mark = scans;
+    period_odometry = 0;
+    period_scans = 0;
+    s.imu_received = imu;
+    s.scans_received = scans;
+    s.scans_processed = scans_published;
+    s.scans_dropped = scans_dropped;
+    s.scans_rejected = scans_rejected;
+    s.imu_rejected = imu_rejected;
+    s.queue_overflows = imu_overflows;
+    s.latency = {decode_latency.take(), estimate_latency.take(), publish_latency.take(),
+                 end_to_end_latency.take()};
+    s.queues = {{"imu", static_cast<uint32_t>(imu_queue.size_approx()),
+                 static_cast<uint32_t>(config.imu_queue)},
+                {"clouds", static_cast<uint32_t>(cloud_queue.size_approx()),
+                 static_cast<uint32_t>(config.cloud_queue)},
+                {"scans", static_cast<uint32_t>(scan_queue.size_approx()),
+                 static_cast<uint32_t>(config.scan_queue)},
+                {"outputs", static_cast<uint32_t>(output_queue.size_approx()),
+                 static_cast<uint32_t>(config.output_queue)}};
+    s.condition_rotation = last_condition_rotation;
+    s.condition_position = last_condition_position;
+    s.map_version = map_version;
+    s.map_points = map_points;
+    last_status = now;
+    sink.onStatus(s);
+  }
+
+  void stop() {
+    if (stopped) return;
+    stopped = true;
+    accepting = false;
+    decode_wake.signal();
+    decode_thread.join();
+    estimate_wake.signal();
+    estimate_thread.join();
+    publish_wake.signal();
+    publish_thread.join();
+  }
+
+  PipelineConfig config;
+  ScanSink& sink;
+  ReaderWriterQueue<io::ImuMessage> imu_queue;
+  ReaderWriterQueue<RawCloud> cloud_queue;
+  ReaderWriterQueue<DecodedScan> scan_queue;
+  ReaderWriterQueue<ScanOutput> output_queue;
+  Semaphore decode_wake, estimate_wake, publish_wake;
+
+  std::atomic<bool> accepting{true}, decode_done{false}, estimate_done{false};
+  bool stopped = false;
+  std::atomic<double> status_period;
+  std::atomic<int64_t> heartbeat_ns[3];
+  // Input side: written by the callbacks and the decoder, read by the status report.
+  std::atomic<uint64_t> imu_received{0}, imu_rejected{0}, imu_overflows{0};
+  std::atomic<uint64_t> scans_received{0}, scans_dropped{0}, scans_rejected{0};
+  std::atomic<uint64_t> scans_published{0};
+  uint64_t next_index = 0;                // cloud callback only
+  int64_t last_imu_stamp_ns = INT64_MIN;  // IMU callback only
+
+  // Publish thread only.
+  SteadyTime started = Clock::now(), last_status = Clock::now();
+  uint64_t period_imu_mark = 0, period_scan_mark = 0, period_odometry = 0, period_scans = 0;
+  LatencyWindow decode_latency{"decode"}, estimate_latency{"estimate"},
+      publish_latency{"publish"}, end_to_end_latency{"end_to_end"};
+  dds::TrackingState state = dds::TrackingState::kInitialising;
+  double last_condition_rotation = 0, last_condition_position = 0;
+  uint64_t map_version = 0, map_points = 0;
+  std::string last_message;
+
+  std::thread decode_thread, estimate_thread, publish_thread;
+};
+
+Pipeline::Pipeline(const PipelineConfig& config, ScanSink& sink)
+    : impl_(std::make_unique<Impl>(config, sink)) {}
+
+Pipeline::~Pipeline() { stop(); }
+
+void Pipeline::pushImu(io::ImuMessage&& imu) {
+  Impl& p = *impl_;
+  if (!p.accepting) return;
+  ++p.imu_received;
+  // Out-of-order and non-finite samples would corrupt the filter: refused and counted.
+  if (!finite(imu) || imu.header.stamp_ns <= p.last_imu_stamp_ns) {
+    ++p.imu_rejected;
+    return;
+  }
+  p.last_imu_stamp_ns = imu.header.stamp_ns;
+  if (!p.imu_queue.try_enqueue(std::move(imu))) {
+    ++p.imu_overflows;
+    return;
+  }
+  p.estimate_wake.signal();
+}
+
+void Pipeline::pushCloud(io::PointCloud2Message&& cloud) {
+  Impl& p = *impl_;
+  if (!p.accepting) return;
+  ++p.scans_received;
+  if (!p.cloud_queue.try_enqueue(RawCloud{std::move(cloud), Clock::now(), p.next_index++})) {
+    ++p.scans_dropped;  // the decoder itself is behind: same policy, drop newest
+    return;
+  }
+  p.decode_wake.signal();
+}
+
+void Pipeline::stop() { impl_->stop(); }
+
+void Pipeline::setStatusPeriod(double seconds) { impl_->status_period = seconds; }
+
+Pipeline::Counters Pipeline::counters() const {
+  const Impl& p = *impl_;
+  Counters c;
+  c.imu_received = p.imu_received;
+  c.imu_rejected = p.imu_rejected;
+  c.imu_overflows = p.imu_overflows;
+  c.scans_received = p.scans_received;
+  c.scans_dropped = p.scans_dropped;
+  c.scans_rejected = p.scans_rejected;
+  c.scans_published = p.scans_published;
+  return c;
+}
+
+double Pipeline::stalestStageSeconds() const {
+  const int64_t now = nowNs();
+  int64_t oldest = now;
+  for (const auto& h : impl_->heartbeat_ns) oldest = std::min<int64_t>(oldest, h);
+  return static_cast<double>(now - oldest) * 1e-9;
+}
+
+}  // namespace stlio::daemon

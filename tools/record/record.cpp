@@ -1,0 +1,187 @@
+#include "record.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <ctime>
+#include <fstream>
+#include <deque>
+#include <map>
+
+#include "map_follower.hpp"
+#include "stlio/dds/endpoint.hpp"
+#include "stlio/dds/scan_facts.hpp"
+#include "stlio/run/label_cloud.hpp"
+#include "stlio/run/odometry_output.hpp"
+#include "stlio/run/output_folder.hpp"
+#include "stlio/run/run_summary.hpp"
+#include "stlio/run/scan_outputs.hpp"
+
+namespace stlio::record {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr const char* kNotDecoded = "not decoded: ";
+
+// Pose, velocity and covariance of a result from its odometry (the inverse of run::toOdometry).
+void restorePose(const io::OdometryMessage& odom, ScanResult& r) {
+  r.world_T_body.setIdentity();
+  r.world_T_body.linear() = odom.orientation.normalized().toRotationMatrix();
+  r.world_T_body.translation() = odom.position;
+  r.velocity = r.world_T_body.rotation() * odom.linear_velocity;
+  r.angular_velocity = odom.angular_velocity;
+  r.pose_cov = run::corePoseCovariance(odom.pose_covariance);
+}
+
+class Recorder {
+ public:
+  Recorder(const RecordOptions& o)
+      : options_(o),
+        participant_(o.domain),
+        // RELIABLE with a deep history: a recorder must not lose the clouds it labels.
+        points_(participant_, o.points_topic, dds::reliableQos(200)),
+        labels_(participant_, o.labels_topic, dds::reliableQos(100)),
+        odometry_(participant_, o.odometry_topic, dds::reliableQos(100)),
+        deltas_(participant_, o.map_delta_topic, dds::latchedQos(1000)),
+        snapshots_(participant_, o.map_snapshot_topic, dds::latchedQos(1)),
+        status_(participant_, o.status_topic, dds::reliableQos(10)) {
+    summary_.bag = "dds domain " + std::to_string(o.domain) + ", " + o.points_topic;
+    summary_.input_kind = "dds";
+    summary_.config_path = o.config_path;
+    if (!o.config_path.empty()) summary_.config = run::loadRunConfig(o.config_path);
+    summary_.topics.points = o.points_topic;
+  }
+
+  RecordCounts run() {
+    run::OutputFolder folder(options_.out_dir);
+    run::ScanOutputs outputs(folder, summary_.config.output, summary_);
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGINT);
+    sigaddset(&signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+    const timespec tick{0, 5000000};
+    auto last_message = Clock::now();
+    bool stopping = false;
+    for (;;) {
+      if (sigtimedwait(&signals, nullptr, &tick) > 0) break;
+      const bool got = poll(outputs, stopping);
+      if (got) last_message = Clock::now();
+      if (stopping && !got) break;  // the daemon's last status comes after its last scan
+      if (options_.idle_timeout > 0 && seen_any_ &&
+          Clock::now() - last_message > std::chrono::duration<double>(options_.idle_timeout))
+        break;
+    }
+    poll(outputs, stopping);
+    counts_.inputs_missing += waiting_.size();
+    outputs.finish();
+    outputs.writeStaticMap(map_.snapshot(), 0);
+    counts_.map_synchronised = map_.synchronised();
+    counts_.snapshots = map_.snapshotsUsed();
+    for (const std::string& p : outputs.problems()) summary_.warnings.push_back(p);
+    if (summary_.scans_with_pose == 0) summary_.error = "no odometry was recorded";
+    std::ofstream json(folder.partPath("summary.json"), std::ios::trunc);
+    json << run::summaryJson(summary_);
+    json.close();
+    folder.commit();
+    return counts_;
+  }
+
+ private:
+  bool poll(run::ScanOutputs& outputs, bool& stopping) {
+    bool got = false;
+    for (io::PointCloud2Message& m : points_.take()) {
+      got = true;
+      inputs_[m.header.stamp_ns] = run::labelCloudFrom(m);
+    }
+    for (io::OdometryMessage& m : odometry_.take()) {
+      got = true;
+      ++counts_.odometry;
+      odometry_by_stamp_[m.header.stamp_ns] = m;
+    }
+    for (dds::MapDeltaMessage& m : deltas_.take()) {
+      got = true;
+      ++counts_.deltas;
+      map_.addDelta(m.delta);
+      deltas_by_stamp_[m.header.stamp_ns] = std::move(m.delta);
+    }
+    for (dds::MapSnapshotMessage& m : snapshots_.take()) {
+      got = true;
+      map_.addSnapshot(m.snapshot);
+    }
+    for (dds::ScanLabelsMessage& m : labels_.take()) {
+      got = true;
+      waiting_.push_back(std::move(m));
+    }
+    for (const dds::StatusMessage& s : status_.take()) {
+      if (s.state == "stopping") stopping = true;
+    }
+    if (got) seen_any_ = true;
+    while (!waiting_.empty() && writeScan(outputs, waiting_.front())) waiting_.pop_front();
+    return got;
+  }
+
+  // False while a part of the scan is still on its way.
+  bool writeScan(run::ScanOutputs& outputs, const dds::ScanLabelsMessage& labels) {
+    const int64_t stamp = labels.header.stamp_ns;
+    auto input = inputs_.find(stamp);
+    if (input == inputs_.end()) return false;
+    ScanResult r;
+    r.header_stamp_ns = stamp;
+    r.has_pose = labels.has_pose;
+    r.state = dds::lioState(labels.state);
+    r.labels = labels.labels;
+    dds::restoreFacts(labels.facts, r);
+    io::OdometryMessage odometry;
+    if (r.has_pose) {
+      const int64_t pose_ns = run::secondsToNs(labels.facts.pose_time);
+      auto odom = odometry_by_stamp_.find(pose_ns);
+      auto delta = deltas_by_stamp_.find(pose_ns);
+      if (odom == odometry_by_stamp_.end() || delta == deltas_by_stamp_.end()) return false;
+      odometry = std::move(odom->second);
+      restorePose(odometry, r);
+      r.map_delta = std::move(delta->second);
+      odometry_by_stamp_.erase(odom);
+      deltas_by_stamp_.erase(delta);
+    }
+    if (have_index_ && labels.scan_index != next_index_) ++counts_.gaps;
+    have_index_ = true;
+    next_index_ = labels.scan_index + 1;
+    ++summary_.scans_in;
+    const bool decoded = labels.facts.message.rfind(kNotDecoded, 0) != 0;
+    if (!decoded) ++summary_.decode_errors;
+    outputs.addInput(std::move(input->second), decoded);
+    inputs_.erase(input);
+    if (decoded) outputs.addResult(r, r.has_pose ? &odometry : nullptr);
+    ++counts_.scans;
+    // Inputs older than this scan never got labels (dropped by the daemon): forget them.
+    inputs_.erase(inputs_.begin(), inputs_.lower_bound(stamp));
+    return true;
+  }
+
+  const RecordOptions& options_;
+  dds::Participant participant_;
+  dds::Reader<io::PointCloud2Message> points_;
+  dds::Reader<dds::ScanLabelsMessage> labels_;
+  dds::Reader<io::OdometryMessage> odometry_;
+  dds::Reader<dds::MapDeltaMessage> deltas_;
+  dds::Reader<dds::MapSnapshotMessage> snapshots_;
+  dds::Reader<dds::StatusMessage> status_;
+  run::RunSummary summary_;
+  std::map<int64_t, io::PointCloud2Message> inputs_;  // label clouds by input stamp
+  std::map<int64_t, io::OdometryMessage> odometry_by_stamp_;
+  std::map<int64_t, MapDelta> deltas_by_stamp_;
+  std::deque<dds::ScanLabelsMessage> waiting_;
+  MapFollower map_;
+  RecordCounts counts_;
+  bool seen_any_ = false, have_index_ = false;
+  uint64_t next_index_ = 0;
+};
+
+}  // namespace
+
+RecordCounts record(const RecordOptions& options) {
+  Recorder recorder(options);
+  return recorder.run();
+}
+
+}  // namespace stlio::record

@@ -1,0 +1,35 @@
+#pragma once
+// stlio-record's work: the daemon's outputs from DDS into the offline runner's output folder
+// (DESIGN.md), so that stlio-eval reads either. It also takes the input clouds (the labels'
+// x, y, z come from them) and writes a scan's files once its labels, odometry and map delta are
+// all in; the folder is committed when the daemon reports "stopping", on SIGINT / SIGTERM, or
+// after `idle_timeout` seconds without a message.
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+namespace stlio::record {
+
+struct RecordOptions {
+  std::string out_dir;
+  std::string config_path;  // sensor YAML: frame ids and the config in summary.json (optional)
+  uint32_t domain = 0;
+  std::string points_topic = "rt/points";
+  std::string labels_topic = "rt/stlio/labels";
+  std::string odometry_topic = "rt/stlio/odometry";
+  std::string map_delta_topic = "rt/stlio/map_delta";
+  std::string map_snapshot_topic = "rt/stlio/map_snapshot";
+  std::string status_topic = "rt/stlio/status";
+  double idle_timeout = 0;  // s; 0: wait for the daemon's "stopping" or a signal
+  std::ostream* log = nullptr;
+};
+
+struct RecordCounts {
+  uint64_t scans = 0, odometry = 0, deltas = 0, snapshots = 0, inputs_missing = 0;
+  uint64_t gaps = 0;  // scan_index jumps: scans the daemon dropped
+  bool map_synchronised = false;
+};
+
+RecordCounts record(const RecordOptions& options);  // throws std::runtime_error
+
+}  // namespace stlio::record

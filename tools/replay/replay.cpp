@@ -1,0 +1,186 @@
+#include "replay.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <deque>
+#include <limits>
+#include <thread>
+
+#include "stlio/dds/endpoint.hpp"
+#include "stlio/dds/stlio_messages.hpp"
+#include "stlio/io/bag.hpp"
+#include "stlio/run/progress_bar.hpp"
+#include "stlio/run/topic_selection.hpp"
+
+namespace stlio::replay {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct TimedImu {
+  int64_t receive_ns;
+  io::ImuMessage message;
+};
+
+class Replayer {
+ public:
+  explicit Replayer(const ReplayOptions& o)
+      : options_(o),
+        participant_(o.domain),
+        imu_(participant_, o.imu_out, qos(o)),
+        points_(participant_, o.points_out, qos(o)),
+        labels_(participant_, o.labels_topic, dds::reliableQos(100),
+                [this](dds::ScanLabelsMessage&&) { ++acknowledged_; }) {}
+
+  ReplayCounts run(const io::BagReader& bag, const run::SelectedTopics& topics) {
+    const auto wall_start = Clock::now();
+    loadImu(bag, topics.imu);
+    waitForSubscribers();
+    run::ProgressBar progress(options_.progress ? stderr : nullptr, topics.points_messages);
+    io::BagHandlers h;
+    h.cloud = [&](const std::string&, int64_t receive_ns, const io::PointCloud2Message& m) {
+      if (!inWindow(receive_ns)) return;
+      onCloud(receive_ns, m);
+      progress.update(++clouds_seen_, counts_.clouds);
+    };
+    bag.read({topics.points}, h);
+    publishImuUntil(std::numeric_limits<int64_t>::max());
+    if (options_.rate <= 0) waitForAcks(0);
+    progress.finish();
+    counts_.acknowledged = acknowledged_;
+    counts_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    return counts_;
+  }
+
+ private:
+  static dds::TopicQos qos(const ReplayOptions& o) {
+    // Deep history: a flow-controlled replay writes bursts of IMU ahead of the clouds.
+    return o.reliable ? dds::reliableQos(1000) : dds::sensorDataQos();
+  }
+
+  void loadImu(const io::BagReader& bag, const std::string& topic) {
+    io::BagHandlers h;
+    h.imu = [&](const std::string&, int64_t receive_ns, const io::ImuMessage& m) {
+      if (first_ns_ == kUnset) first_ns_ = receive_ns;
+      imu_queue_.push_back({receive_ns, m});
+    };
+    bag.read({topic}, h);
+  }
+
+  bool inWindow(int64_t receive_ns) {
+    if (first_ns_ == kUnset || receive_ns < first_ns_) first_ns_ = receive_ns;
+    const double t = (receive_ns - first_ns_) * 1e-9;
+    return t >= options_.start && (options_.duration < 0 || t <= options_.start + options_.duration);
+  }
+
+  void waitForSubscribers() {
+    const auto end = Clock::now() + std::chrono::duration<double>(options_.wait_for_subscribers);
+    auto ready = [&] {
+      return points_.matchedReaders() > 0 && imu_.matchedReaders() > 0 &&
+             (options_.rate > 0 || labels_.matchedWriters() > 0);
+    };
+    while (!ready() && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!ready() && options_.log)
+      *options_.log << "stlio-replay: warning: no daemon matched on " << options_.points_out
+                    << " within " << options_.wait_for_subscribers << " s; publishing anyway\n";
+    // Discovery of the remaining endpoints of the daemon settles within a few ms on loopback.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+
+  void paceTo(int64_t receive_ns) {
+    if (options_.rate <= 0) return;
+    if (pace_origin_ns_ == kUnset) {
+      pace_origin_ns_ = receive_ns;
+      pace_wall_ = Clock::now();
+    }
+    const double bag_s = (receive_ns - pace_origin_ns_) * 1e-9 / options_.rate;
+    std::this_thread::sleep_until(pace_wall_ + std::chrono::duration_cast<Clock::duration>(
+                                                   std::chrono::duration<double>(bag_s)));
+  }
+
+  void publishImuUntil(int64_t receive_ns) {
+    while (!imu_queue_.empty() && imu_queue_.front().receive_ns <= receive_ns) {
+      const TimedImu& m = imu_queue_.front();
+      const double t = (m.receive_ns - first_ns_) * 1e-9;
+      const bool in = t >= options_.start &&
+                      (options_.duration < 0 || t <= options_.start + options_.duration);
+      if (in) {
+        paceTo(m.receive_ns);
+        imu_.write(m.message);
+        ++counts_.imu;
+      }
+      imu_queue_.pop_front();
+    }
+  }
+
+  void onCloud(int64_t receive_ns, const io::PointCloud2Message& m) {
+    if (options_.rate > 0) {
+      publishImuUntil(receive_ns);
+      paceTo(receive_ns);
+    } else {
+      waitForAcks(options_.window - 1);
+      publishImuUntil(receive_ns + static_cast<int64_t>(options_.imu_lead * 1e9));
+    }
+    points_.write(m);
+    ++counts_.clouds;
+  }
+
+  // Until at most `in_flight` published scans are unacknowledged. While none comes, the IMU is
+  // pushed further ahead in steps (the estimator may need more of it, e.g. to initialise); only
+  // when all of it is out and still nothing comes for `ack_timeout` is the wait given up.
+  void waitForAcks(int in_flight) {
+    const auto step = std::chrono::milliseconds(20);
+    auto last_progress = Clock::now();
+    auto last_push = last_progress;
+    uint64_t seen = acknowledged_;
+    while (counts_.clouds > acknowledged_ + static_cast<uint64_t>(std::max(in_flight, 0))) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      const auto now = Clock::now();
+      if (acknowledged_ != seen) {
+        seen = acknowledged_;
+        last_progress = last_push = now;
+      } else if (!imu_queue_.empty() && now - last_push > step) {
+        publishImuUntil(imu_queue_.front().receive_ns + kImuStepNs);
+        last_push = now;
+      } else if (imu_queue_.empty() &&
+                 now - last_progress > std::chrono::duration<double>(options_.ack_timeout)) {
+        ++counts_.ack_timeouts;  // a dropped scan or a dead daemon: go on, counted
+        if (options_.log)
+          *options_.log << "stlio-replay: warning: no acknowledgement for " << options_.ack_timeout
+                        << " s (scan " << counts_.clouds << ")\n";
+        acknowledged_ = counts_.clouds - static_cast<uint64_t>(std::max(in_flight, 0));
+        return;
+      }
+    }
+  }
+
+  static constexpr int64_t kImuStepNs = 100000000;  // 0.1 s of IMU per push while waiting
+  static constexpr int64_t kUnset = std::numeric_limits<int64_t>::min();
+  const ReplayOptions& options_;
+  dds::Participant participant_;
+  dds::Writer<io::ImuMessage> imu_;
+  dds::Writer<io::PointCloud2Message> points_;
+  std::atomic<uint64_t> acknowledged_{0};
+  dds::Reader<dds::ScanLabelsMessage> labels_;
+  std::deque<TimedImu> imu_queue_;
+  int64_t first_ns_ = kUnset, pace_origin_ns_ = kUnset;
+  Clock::time_point pace_wall_;
+  uint64_t clouds_seen_ = 0;
+  ReplayCounts counts_;
+};
+
+}  // namespace
+
+ReplayCounts replayBag(const ReplayOptions& options) {
+  const io::BagReader bag(options.bag);
+  const run::SelectedTopics topics =
+      run::selectTopics(bag.topics(), options.imu_topic, options.points_topic);
+  if (topics.points_kind != run::CloudKind::kPointCloud2)
+    throw std::runtime_error("the points topic " + topics.points + " is " +
+                             topics.points_datatype +
+                             ": stlio-replay publishes sensor_msgs/PointCloud2 only so far");
+  Replayer replayer(options);
+  return replayer.run(bag, topics);
+}
+
+}  // namespace stlio::replay
