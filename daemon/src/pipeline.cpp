@@ -3,6 +3,7 @@
 #include <readerwriterqueue/readerwriterqueue.h>
 
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <thread>
 
@@ -89,7 +90,14 @@ struct Pipeline::Impl {
     d.output.input_points = inputPointCount(raw.message);
     d.output.arrival = raw.arrival;
     try {
+      // A stamp that does not advance (a restarted recording, a duplicate) would send the
+      // estimator back in time: refused like an undecodable cloud.
+      if (raw.message.header.stamp_ns <= last_scan_stamp_ns)
+        throw io::DecodeError("stamp " + std::to_string(raw.message.header.stamp_ns) +
+                              " ns is not after the previous scan's " +
+                              std::to_string(last_scan_stamp_ns) + " ns");
       d.scan = io::decodePointCloud2(raw.message, config.decode);
+      last_scan_stamp_ns = raw.message.header.stamp_ns;
     } catch (const io::DecodeError& e) {
       d.output.decoded = false;
       d.output.decode_error = e.what();
@@ -293,6 +301,7 @@ struct Pipeline::Impl {
   std::atomic<uint64_t> scans_published{0};
   uint64_t next_index = 0;                // cloud callback only
   int64_t last_imu_stamp_ns = INT64_MIN;  // IMU callback only
+  int64_t last_scan_stamp_ns = INT64_MIN; // decoder thread only
 
   // Publish thread only.
   SteadyTime started = Clock::now(), last_status = Clock::now();

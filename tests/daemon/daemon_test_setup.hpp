@@ -1,0 +1,25 @@
+#pragma once
+// The DDS end-to-end cases: a simulated recording, a daemon config on its own domain, and the
+// programs' paths.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace stlio::test {
+
+inline std::string program(const char* path) { return path; }
+
+// A daemon config for `domain` that reads `sensor` reliably (no loss on a flow-controlled replay)
+// and writes its state files to DIR/state. `extra` lines are appended as they are.
+inline std::string writeDaemonConfig(const std::string& dir, const std::string& sensor, int domain,
+                                     const std::string& extra = "") {
+  const std::string path = dir + "/stliod.yaml";
+  std::ofstream out(path);
+  out << "sensor: " << sensor << "\n"
+      << "dds:\n  domain: " << domain << "\n  input_reliability: reliable\n  input_depth: 1000\n"
+      << "state_dir: " << dir << "/state\n"
+      << extra;
+  return path;
+}
+
+}  // namespace stlio::test

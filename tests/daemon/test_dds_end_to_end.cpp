@@ -1,0 +1,166 @@
+// stlio-replay -> stliod -> stlio-record over loopback DDS, against stlio-run on the same bag.
+#include <sys/wait.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <csignal>
+#include <thread>
+
+#include "../dds/dds_test_helpers.hpp"
+#include "../eval/run_program.hpp"
+#include "../run/run_test_data.hpp"
+#include "background_process.hpp"
+#include "daemon_test_setup.hpp"
+#include "map_follower.hpp"
+#include "stlio/dds/endpoint.hpp"
+#include "stlio/dds/stlio_messages.hpp"
+#include "stlio/io/pcd.hpp"
+#include "stlio/io/tum.hpp"
+
+namespace fs = std::filesystem;
+using namespace stlio;
+using stlio::eval::test::runProgram;
+using stlio::test::BackgroundProcess;
+using stlio::test::waitUntil;
+
+namespace {
+
+std::string caseDir(const std::string& name) {
+  const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/daemon_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> replayArgs(const std::string& bag, int domain) {
+  return {STLIO_REPLAY_PROGRAM, bag, "--fast", "--domain", std::to_string(domain), "-q"};
+}
+
+std::vector<Eigen::Vector3f> pcdPoints(const std::string& path) {
+  std::vector<Eigen::Vector3f> out;
+  for (const io::PcdPoint& p : io::readPcd(path).points) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and map") {
+  const int domain = 61;
+  const std::string dir = caseDir("same_as_run");
+  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
+  const std::string sensor = run::test::sensorConfig("vlp16");
+  const auto offline = runProgram(
+      {STLIO_RUN_PROGRAM, bag, "--config", sensor, "--out", dir + "/run", "--quiet"}, dir);
+  REQUIRE(offline.exit_code == 0);
+
+  const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain);
+  BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
+  BackgroundProcess recorder({STLIO_RECORD_PROGRAM, "--out", dir + "/rec", "--config", sensor,
+                              "--domain", std::to_string(domain)},
+                             dir + "/record.log");
+  const auto replay = runProgram(replayArgs(bag, domain), dir);
+  INFO(replay.err);
+  CHECK(replay.exit_code == 0);
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait() == 0);
+  INFO(daemon.log());
+  CHECK(recorder.wait() == 0);
+  INFO(recorder.log());
+
+  // Same estimator, same inputs: identical bytes, whatever the DDS timing was.
+  const std::string run_tum = run::test::slurp(dir + "/run/trajectory.tum");
+  CHECK(run::test::lines(dir + "/run/trajectory.tum").size() > 50);
+  CHECK(run::test::slurp(dir + "/rec/trajectory.tum") == run_tum);
+  CHECK(run::test::slurp(dir + "/state/trajectory.tum") == run_tum);
+  const auto run_labels = run::test::readLabelClouds(dir + "/run/outputs.bag");
+  const auto rec_labels = run::test::readLabelClouds(dir + "/rec/outputs.bag");
+  REQUIRE(rec_labels.size() == run_labels.size());
+  for (size_t i = 0; i < run_labels.size(); ++i) {
+    CHECK(rec_labels[i].header.stamp_ns == run_labels[i].header.stamp_ns);
+    CHECK(rec_labels[i].data == run_labels[i].data);
+  }
+  CHECK(run::test::slurp(dir + "/rec/outputs.bag") == run::test::slurp(dir + "/run/outputs.bag"));
+  CHECK(pcdPoints(dir + "/rec/static_map.pcd") == pcdPoints(dir + "/run/static_map.pcd"));
+  CHECK(pcdPoints(dir + "/state/static_map.pcd") == pcdPoints(dir + "/run/static_map.pcd"));
+  CHECK(daemon.log().find("0 dropped, 0 rejected") != std::string::npos);
+}
+
+TEST_CASE("a late subscriber rebuilds the map from a snapshot and the deltas after it") {
+  const int domain = 62;
+  const std::string dir = caseDir("late_joiner");
+  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
+  const std::string sensor = run::test::sensorConfig("vlp16");
+  // Few deltas kept: a subscriber joining after them needs a snapshot.
+  const std::string config = stlio::test::writeDaemonConfig(
+      dir, sensor, domain, "snapshot_period: 0.5\ndelta_history: 8\n");
+  BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
+
+  dds::Participant participant(static_cast<uint32_t>(domain));
+  std::atomic<int> scans{0};
+  dds::Reader<dds::ScanLabelsMessage> labels(participant, "rt/stlio/labels", dds::reliableQos(),
+                                             [&](dds::ScanLabelsMessage&&) { ++scans; });
+  std::thread replay([&] { runProgram(replayArgs(bag, domain), dir); });
+  REQUIRE(waitUntil([&] { return scans.load() >= 40; }, 30));
+  // Joins now, 40 scans in: the deltas before the last 8 are gone.
+  dds::Reader<dds::MapDeltaMessage> deltas(participant, "rt/stlio/map_delta",
+                                           dds::latchedQos(1000));
+  dds::Reader<dds::MapSnapshotMessage> snapshots(participant, "rt/stlio/map_snapshot",
+                                                 dds::latchedQos(1));
+  record::MapFollower follower;
+  uint64_t first_delta = 0;
+  auto drain = [&] {
+    for (auto& d : deltas.take()) {
+      if (first_delta == 0) first_delta = d.delta.version;
+      follower.addDelta(d.delta);
+    }
+    for (auto& s : snapshots.take()) follower.addSnapshot(s.snapshot);
+  };
+  while (daemon.running() && scans.load() < 80) {
+    drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  replay.join();
+  daemon.signal(SIGTERM);
+  REQUIRE(daemon.wait() == 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  drain();
+  CHECK(first_delta > 1);  // it did miss the start
+  CHECK(follower.snapshotsUsed() >= 1);
+  REQUIRE(follower.synchronised());
+  CHECK(follower.snapshot().points == pcdPoints(dir + "/state/static_map.pcd"));
+}
+
+TEST_CASE("killing the replay mid-run and restarting it ends cleanly") {
+  const int domain = 63;
+  const std::string dir = caseDir("replay_restart");
+  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
+  const std::string sensor = run::test::sensorConfig("vlp16");
+  const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain);
+  BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
+  dds::Participant participant(static_cast<uint32_t>(domain));
+  std::atomic<int> scans{0};
+  dds::Reader<dds::ScanLabelsMessage> labels(participant, "rt/stlio/labels", dds::reliableQos(),
+                                             [&](dds::ScanLabelsMessage&&) { ++scans; });
+  {
+    BackgroundProcess first(replayArgs(bag, domain), dir + "/replay1.log");
+    REQUIRE(waitUntil([&] { return scans.load() >= 30; }, 30));
+    first.signal(SIGKILL);
+    CHECK(first.wait() == 128 + SIGKILL);
+  }
+  // From the start again: the daemon refuses the scans that go back in time and carries on.
+  const auto second = runProgram(replayArgs(bag, domain), dir);
+  CHECK(daemon.running());
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait() == 0);
+  const std::string log = daemon.log();
+  INFO(log);
+  CHECK(log.find("stopped: scans") != std::string::npos);
+  CHECK(log.find(" 0 rejected") == std::string::npos);  // the replayed scans were refused
+  const std::vector<io::StampedPose> poses = io::readTum(dir + "/state/trajectory.tum");
+  REQUIRE(poses.size() > 60);  // the whole bag: first run's part plus the second run's rest
+  for (size_t i = 1; i < poses.size(); ++i) {
+    CHECK(poses[i].time > poses[i - 1].time);
+    CHECK(poses[i].position.allFinite());
+  }
+  CHECK(fs::file_size(dir + "/state/static_map.pcd") > 1000);
+}
