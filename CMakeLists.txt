@@ -17,6 +17,12 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(STLIO_BUILD_TESTS "Build the Catch2 tests" ON)
+# Sanitizer builds (own build folder each): tools/sanitize.sh thread|address.
+set(STLIO_SANITIZE "" CACHE STRING "Build with -fsanitize=<value> (thread, address,undefined)")
+if(STLIO_SANITIZE)
+  add_compile_options(-fsanitize=${STLIO_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${STLIO_SANITIZE})
+endif()
 
 # Warnings as errors for project code only: third-party headers are included as SYSTEM.
 add_library(stlio_warnings INTERFACE)
@@ -27,8 +33,8 @@ find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(idl)
 add_subdirectory(core)
-add_subdirectory(daemon)
 add_subdirectory(tools)
+add_subdirectory(daemon)
 
 if(STLIO_BUILD_TESTS)
   enable_testing()

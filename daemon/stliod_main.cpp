@@ -2,13 +2,13 @@
 // pipeline (stlio/daemon/pipeline.hpp) and publishes odometry, labels, map deltas, snapshots and
 // status. SIGTERM / SIGINT: drain, write the state files, exit 0. SIGHUP: reload what can be
 // reloaded safely. Under systemd (Type=notify): READY, WATCHDOG, STATUS and STOPPING.
+#include <systemd/sd-daemon.h>
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <string>
-#include <systemd/sd-daemon.h>
 
 #include "stlio/daemon/daemon_config.hpp"
 #include "stlio/daemon/dds_publisher.hpp"
@@ -79,9 +79,8 @@ int serve(const std::string& config_path, daemon::DaemonConfig config) {
     dds::Reader<io::PointCloud2Message> points(
         participant, config.dds.topics.points, qos,
         [&](io::PointCloud2Message&& m) { pipeline.pushCloud(std::move(m)); });
-    log("ready: domain " + std::to_string(config.dds.domain) + ", IMU on " +
-        config.dds.topics.imu + ", points on " + config.dds.topics.points + ", sensor " +
-        config.sensor_path);
+    log("ready: domain " + std::to_string(config.dds.domain) + ", IMU on " + config.dds.topics.imu +
+        ", points on " + config.dds.topics.points + ", sensor " + config.sensor_path);
     sd_notify(0, "READY=1\nSTATUS=waiting for data");
 
     uint64_t watchdog_usec = 0;

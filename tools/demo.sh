@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job on the embedded default: simulate the built-in street-walk scene, run the offline
-# estimator on it, evaluate against the ground truth and print the accuracy.
+# The main job on the embedded default: simulate the built-in street-walk scene, replay it over
+# loopback DDS into the daemon (stliod), record the daemon's outputs, evaluate them against the
+# ground truth and print the accuracy.
 # Usage: bash tools/demo.sh [OUTDIR]   (default out/demo; DURATION=20 for a shorter run)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -8,13 +9,27 @@ build=${BUILD_DIR:-$here/build}
 out=${1:-$here/out/demo}
 duration=${DURATION:-60}
 bash "$here/tools/setup.sh"
-export CYCLONEDDS_URI="file://$here/config/cyclonedds-loopback.xml"
+export CYCLONEDDS_URI="file://$here/config/cyclonedds-loopback.xml"  # loopback only, always
 export PATH="/usr/bin:$PATH"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$build" -j "$(nproc)" --target stlio-sim stlio-run stlio-eval
+cmake --build "$build" -j "$(nproc)" --target stlio-sim stliod stlio-replay stlio-record stlio-eval
+rm -rf "$out/rec" "$out/state"
 "$build/tools/sim/stlio-sim" "$out/sim" --duration "$duration" --no-benchmark
-"$build/tools/run/stlio-run" "$out/sim/data.bag" --config "$here/config/sensors/vlp16.yaml" \
-  --out "$out/run"
-"$build/tools/eval/stlio-eval" "$out/sim" "$out/run" --plot "$out/trajectory.png" \
+
+config="$here/config/demo/stliod.yaml"
+domain=42
+"$build/daemon/stliod" --config "$config" --state-dir "$out/state" 2> "$out/stliod.log" &
+daemon=$!
+"$build/tools/record/stlio-record" --out "$out/rec" --config "$here/config/sensors/vlp16.yaml" \
+  --domain "$domain" 2> "$out/record.log" &
+recorder=$!
+trap 'kill $daemon $recorder 2> /dev/null || true' EXIT
+"$build/tools/replay/stlio-replay" "$out/sim/data.bag" --fast --domain "$domain"
+kill -TERM "$daemon"
+wait "$daemon"
+wait "$recorder"
+trap - EXIT
+cat "$out/stliod.log" "$out/record.log"
+"$build/tools/eval/stlio-eval" "$out/sim" "$out/rec" --plot "$out/trajectory.png" \
   --json "$out/eval.json"
-echo "demo: outputs in $out (plot: $out/trajectory.png)"
+echo "demo: daemon outputs in $out/rec (state files in $out/state, plot: $out/trajectory.png)"

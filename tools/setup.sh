@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake pkg-config ccache git
+  # sanitizer builds (tools/sanitize.sh) and fuzzing: clang with its runtimes
+  clang libclang-rt-14-dev
   # core and daemon libraries
   libeigen3-dev libpcl-dev libyaml-cpp-dev libspdlog-dev libfmt-dev robin-map-dev
   libreaderwriterqueue-dev libtbb-dev libcli11-dev libsystemd-dev nlohmann-json3-dev

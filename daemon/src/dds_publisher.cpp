@@ -21,7 +21,8 @@ void writeAtomically(const std::string& path, const Write& write) {
   write(part);
   std::error_code ec;
   std::filesystem::rename(part, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + part + "' to '" + path + "': " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename '" + part + "' to '" + path + "': " + ec.message());
 }
 
 }  // namespace
@@ -31,8 +32,7 @@ DdsPublisher::DdsPublisher(const dds::Participant& participant, const DaemonConf
       snapshot_period_(config.snapshot_period),
       odometry_(participant, config.dds.topics.odometry, dds::reliableQos(10)),
       labels_(participant, config.dds.topics.labels, dds::reliableQos(10)),
-      deltas_(participant, config.dds.topics.map_delta,
-              dds::latchedQos(config.delta_history)),
+      deltas_(participant, config.dds.topics.map_delta, dds::latchedQos(config.delta_history)),
       snapshots_(participant, config.dds.topics.map_snapshot, dds::latchedQos(1)),
       status_(participant, config.dds.topics.status, dds::reliableQos(5)) {}
 
@@ -61,6 +61,7 @@ void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
     if (r.has_pose) {
       const io::OdometryMessage odom = run::toOdometry(r, frames_);
       tryWrite(odometry_, odom);
+      labels.facts.latency_ms = msSince(out.arrival);
       dds::MapDeltaMessage delta;
       delta.header = {odom.header.stamp_ns, frames_.odom_frame};
       delta.delta = r.map_delta;
@@ -85,7 +86,7 @@ void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
   }
   // Labels of the wrong length (a core bug) or of an unprocessed scan: every point FILTERED.
   if (labels.labels.size() != out.input_points) labels.labels.assign(out.input_points, kFiltered);
-  labels.facts.latency_ms = msSince(out.arrival);
+  if (!labels.has_pose) labels.facts.latency_ms = msSince(out.arrival);
   tryWrite(labels_, labels);
 }
 

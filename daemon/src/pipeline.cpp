@@ -34,7 +34,7 @@ struct RawCloud {
 };
 
 struct DecodedScan {
-  ScanOutput output;        // everything but the result
+  ScanOutput output;         // everything but the result
   std::optional<Scan> scan;  // empty: not decoded
 };
 
@@ -48,7 +48,6 @@ uint32_t inputPointCount(const io::PointCloud2Message& m) {
 bool finite(const io::ImuMessage& m) {
   return std::isfinite(m.angular_velocity.sum()) && std::isfinite(m.linear_acceleration.sum());
 }
-
 
 }  // namespace
 
@@ -299,15 +298,15 @@ struct Pipeline::Impl {
   std::atomic<uint64_t> imu_received{0}, imu_rejected{0}, imu_overflows{0};
   std::atomic<uint64_t> scans_received{0}, scans_dropped{0}, scans_rejected{0};
   std::atomic<uint64_t> scans_published{0};
-  uint64_t next_index = 0;                // cloud callback only
-  int64_t last_imu_stamp_ns = INT64_MIN;  // IMU callback only
-  int64_t last_scan_stamp_ns = INT64_MIN; // decoder thread only
+  uint64_t next_index = 0;                 // cloud callback only
+  int64_t last_imu_stamp_ns = INT64_MIN;   // IMU callback only
+  int64_t last_scan_stamp_ns = INT64_MIN;  // decoder thread only
 
   // Publish thread only.
   SteadyTime started = Clock::now(), last_status = Clock::now();
   uint64_t period_imu_mark = 0, period_scan_mark = 0, period_odometry = 0, period_scans = 0;
-  LatencyWindow decode_latency{"decode"}, estimate_latency{"estimate"},
-      publish_latency{"publish"}, end_to_end_latency{"end_to_end"};
+  LatencyWindow decode_latency{"decode"}, estimate_latency{"estimate"}, publish_latency{"publish"},
+      end_to_end_latency{"end_to_end"};
   dds::TrackingState state = dds::TrackingState::kInitialising;
   double last_condition_rotation = 0, last_condition_position = 0;
   uint64_t map_version = 0, map_points = 0;

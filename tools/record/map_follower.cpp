@@ -10,8 +10,8 @@ void MapFollower::addDelta(const MapDelta& delta) {
 
 void MapFollower::addSnapshot(const MapSnapshot& snapshot) {
   // Only a snapshot that gets us further than the deltas can.
-  if (synchronised_ && (snapshot.version <= replica_.version() ||
-                        pending_.count(replica_.version() + 1) > 0))
+  if (synchronised_ &&
+      (snapshot.version <= replica_.version() || pending_.count(replica_.version() + 1) > 0))
     return;
   replica_.reset(snapshot);
   synchronised_ = true;

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <csignal>
 #include <ctime>
-#include <fstream>
 #include <deque>
+#include <fstream>
 #include <map>
+
+#include <nlohmann/json.hpp>
 
 #include "map_follower.hpp"
 #include "stlio/dds/endpoint.hpp"
@@ -78,6 +80,8 @@ class Recorder {
     counts_.map_synchronised = map_.synchronised();
     counts_.snapshots = map_.snapshotsUsed();
     for (const std::string& p : outputs.problems()) summary_.warnings.push_back(p);
+    summariseLive();
+    if (!options_.stats_path.empty()) writeStats();
     if (summary_.scans_with_pose == 0) summary_.error = "no odometry was recorded";
     std::ofstream json(folder.partPath("summary.json"), std::ios::trunc);
     json << run::summaryJson(summary_);
@@ -112,8 +116,10 @@ class Recorder {
       got = true;
       waiting_.push_back(std::move(m));
     }
-    for (const dds::StatusMessage& s : status_.take()) {
+    for (dds::StatusMessage& s : status_.take()) {
       if (s.state == "stopping") stopping = true;
+      last_status_ = std::move(s);
+      ++status_messages_;
     }
     if (got) seen_any_ = true;
     while (!waiting_.empty() && writeScan(outputs, waiting_.front())) waiting_.pop_front();
@@ -143,6 +149,10 @@ class Recorder {
       odometry_by_stamp_.erase(odom);
       deltas_by_stamp_.erase(delta);
     }
+    if (r.has_pose) {
+      latencies_.push_back(labels.facts.latency_ms);
+      pose_times_.push_back(labels.facts.pose_time);
+    }
     if (have_index_ && labels.scan_index != next_index_) ++counts_.gaps;
     have_index_ = true;
     next_index_ = labels.scan_index + 1;
@@ -156,6 +166,47 @@ class Recorder {
     // Inputs older than this scan never got labels (dropped by the daemon): forget them.
     inputs_.erase(inputs_.begin(), inputs_.lower_bound(stamp));
     return true;
+  }
+
+  void summariseLive() {
+    counts_.daemon_dropped = last_status_.scans_dropped;
+    counts_.daemon_rejected = last_status_.scans_rejected;
+    counts_.latency_p50_ms = run::percentile(latencies_, 50);
+    counts_.latency_p99_ms = run::percentile(latencies_, 99);
+    counts_.latency_max_ms = run::percentile(latencies_, 100);
+    for (size_t i = 1; i < pose_times_.size(); ++i)
+      counts_.odometry_max_gap_s =
+          std::max(counts_.odometry_max_gap_s, pose_times_[i] - pose_times_[i - 1]);
+  }
+
+  void writeStats() const {
+    nlohmann::ordered_json j;
+    j["scans"] = counts_.scans;
+    j["odometry"] = counts_.odometry;
+    j["scan_index_gaps"] = counts_.gaps;
+    j["inputs_missing"] = counts_.inputs_missing;
+    j["map_synchronised"] = counts_.map_synchronised;
+    j["latency_ms"] = {{"what", "cloud arrival at the daemon -> odometry publication"},
+                       {"count", latencies_.size()},
+                       {"p50", counts_.latency_p50_ms},
+                       {"p99", counts_.latency_p99_ms},
+                       {"max", counts_.latency_max_ms}};
+    j["odometry_max_gap_s"] = counts_.odometry_max_gap_s;
+    const dds::StatusMessage& s = last_status_;
+    nlohmann::ordered_json status = {{"messages", status_messages_},
+                                     {"state", s.state},
+                                     {"message", s.message},
+                                     {"scans_received", s.scans_received},
+                                     {"scans_processed", s.scans_processed},
+                                     {"scans_dropped", s.scans_dropped},
+                                     {"scans_rejected", s.scans_rejected},
+                                     {"imu_received", s.imu_received},
+                                     {"imu_rejected", s.imu_rejected},
+                                     {"queue_overflows", s.queue_overflows}};
+    j["daemon_status"] = status;
+    std::ofstream out(options_.stats_path, std::ios::trunc);
+    out << j.dump(2) << '\n';
+    if (!out) throw std::runtime_error("cannot write '" + options_.stats_path + "'");
   }
 
   const RecordOptions& options_;
@@ -173,6 +224,9 @@ class Recorder {
   std::deque<dds::ScanLabelsMessage> waiting_;
   MapFollower map_;
   RecordCounts counts_;
+  dds::StatusMessage last_status_;
+  uint64_t status_messages_ = 0;
+  std::vector<double> latencies_, pose_times_;
   bool seen_any_ = false, have_index_ = false;
   uint64_t next_index_ = 0;
 };

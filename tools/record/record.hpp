@@ -21,6 +21,7 @@ struct RecordOptions {
   std::string map_snapshot_topic = "rt/stlio/map_snapshot";
   std::string status_topic = "rt/stlio/status";
   double idle_timeout = 0;  // s; 0: wait for the daemon's "stopping" or a signal
+  std::string stats_path;   // JSON of the daemon's figures seen live (latency, drops); optional
   std::ostream* log = nullptr;
 };
 
@@ -28,6 +29,9 @@ struct RecordCounts {
   uint64_t scans = 0, odometry = 0, deltas = 0, snapshots = 0, inputs_missing = 0;
   uint64_t gaps = 0;  // scan_index jumps: scans the daemon dropped
   bool map_synchronised = false;
+  uint64_t daemon_dropped = 0, daemon_rejected = 0;  // from the daemon's last status
+  double latency_p50_ms = 0, latency_p99_ms = 0, latency_max_ms = 0;  // arrival -> odometry
+  double odometry_max_gap_s = 0;  // largest step between consecutive odometry stamps
 };
 
 RecordCounts record(const RecordOptions& options);  // throws std::runtime_error

@@ -70,7 +70,8 @@ class Replayer {
   bool inWindow(int64_t receive_ns) {
     if (first_ns_ == kUnset || receive_ns < first_ns_) first_ns_ = receive_ns;
     const double t = (receive_ns - first_ns_) * 1e-9;
-    return t >= options_.start && (options_.duration < 0 || t <= options_.start + options_.duration);
+    return t >= options_.start &&
+           (options_.duration < 0 || t <= options_.start + options_.duration);
   }
 
   void waitForSubscribers() {
@@ -79,7 +80,8 @@ class Replayer {
       return points_.matchedReaders() > 0 && imu_.matchedReaders() > 0 &&
              (options_.rate > 0 || labels_.matchedWriters() > 0);
     };
-    while (!ready() && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!ready() && Clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (!ready() && options_.log)
       *options_.log << "stlio-replay: warning: no daemon matched on " << options_.points_out
                     << " within " << options_.wait_for_subscribers << " s; publishing anyway\n";
@@ -102,8 +104,8 @@ class Replayer {
     while (!imu_queue_.empty() && imu_queue_.front().receive_ns <= receive_ns) {
       const TimedImu& m = imu_queue_.front();
       const double t = (m.receive_ns - first_ns_) * 1e-9;
-      const bool in = t >= options_.start &&
-                      (options_.duration < 0 || t <= options_.start + options_.duration);
+      const bool in =
+          t >= options_.start && (options_.duration < 0 || t <= options_.start + options_.duration);
       if (in) {
         paceTo(m.receive_ns);
         imu_.write(m.message);
@@ -176,8 +178,7 @@ ReplayCounts replayBag(const ReplayOptions& options) {
   const run::SelectedTopics topics =
       run::selectTopics(bag.topics(), options.imu_topic, options.points_topic);
   if (topics.points_kind != run::CloudKind::kPointCloud2)
-    throw std::runtime_error("the points topic " + topics.points + " is " +
-                             topics.points_datatype +
+    throw std::runtime_error("the points topic " + topics.points + " is " + topics.points_datatype +
                              ": stlio-replay publishes sensor_msgs/PointCloud2 only so far");
   Replayer replayer(options);
   return replayer.run(bag, topics);

@@ -19,13 +19,13 @@ struct ReplayOptions {
   std::string imu_out = "rt/imu", points_out = "rt/points";
   std::string labels_topic = "rt/stlio/labels";  // the acknowledgements in flow control
   uint32_t domain = 0;
-  bool reliable = true;      // RELIABLE writers (BEST_EFFORT readers match them too)
-  double rate = 1.0;         // x real time; 0: flow-controlled
-  int window = 2;            // flow control: scans in flight
-  double imu_lead = 0.5;     // flow control: s of IMU published ahead of the clouds
-  double ack_timeout = 10;   // s without an acknowledgement before giving up on one
-  double start = 0;          // s after the bag's first message
-  double duration = -1;      // s; < 0: to the end
+  bool reliable = true;              // RELIABLE writers (BEST_EFFORT readers match them too)
+  double rate = 1.0;                 // x real time; 0: flow-controlled
+  int window = 2;                    // flow control: scans in flight
+  double imu_lead = 0.5;             // flow control: s of IMU published ahead of the clouds
+  double ack_timeout = 10;           // s without an acknowledgement before giving up on one
+  double start = 0;                  // s after the bag's first message
+  double duration = -1;              // s; < 0: to the end
   double wait_for_subscribers = 10;  // s to wait for the daemon's readers before starting
   bool progress = false;
   std::ostream* log = nullptr;

@@ -1,6 +1,6 @@
 // stlio-replay BAG: publishes a ROS 1 bag's IMU and point clouds on DDS (ROS 2 types).
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 
@@ -16,22 +16,28 @@ int main(int argc, char** argv) {
   app.add_option("--points-out", o.points_out, "DDS topic for the clouds")->capture_default_str();
   app.add_option("--labels-topic", o.labels_topic, "daemon labels topic (flow control)")
       ->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232))
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
       ->capture_default_str();
   app.add_option("--rate", o.rate, "x real time; 0: as fast as the daemon keeps up")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   bool fast = false;
   app.add_flag("--fast", fast, "flow-controlled: same as --rate 0");
   app.add_option("--window", o.window, "flow control: scans in flight")
-      ->check(CLI::Range(1, 64))->capture_default_str();
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   app.add_option("--imu-lead", o.imu_lead, "flow control: s of IMU ahead of the clouds")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--ack-timeout", o.ack_timeout, "s to wait for one acknowledgement")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--start", o.start, "s into the bag")->check(CLI::NonNegativeNumber);
   app.add_option("--duration", o.duration, "s to replay (default: to the end)");
   app.add_option("--wait", o.wait_for_subscribers, "s to wait for the daemon to match")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   bool best_effort = false, quiet = false;
   app.add_flag("--best-effort", best_effort, "BEST_EFFORT writers, like a sensor driver");
   app.add_flag("--quiet,-q", quiet, "no progress bar");

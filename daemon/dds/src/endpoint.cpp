@@ -19,8 +19,8 @@ class QosHandle {
   explicit QosHandle(const TopicQos& q) : qos_(dds_create_qos()) {
     dds_qset_reliability(qos_, q.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                          DDS_MSECS(q.max_blocking_ms));
-    dds_qset_durability(qos_, q.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                                : DDS_DURABILITY_VOLATILE);
+    dds_qset_durability(
+        qos_, q.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
     dds_qset_history(qos_, q.keep_all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST, q.depth);
   }
   ~QosHandle() { dds_delete_qos(qos_); }
@@ -126,8 +126,8 @@ std::vector<Message> Reader<Message>::take(size_t max_samples) {
     if (n <= 0) break;
     for (dds_return_t i = 0; i < n; ++i) {
       if (infos[i].valid_data)
-        out.push_back(Wire<Message>::fromDds(*static_cast<const typename Wire<Message>::Sample*>(
-            samples[i])));
+        out.push_back(Wire<Message>::fromDds(
+            *static_cast<const typename Wire<Message>::Sample*>(samples[i])));
     }
     dds_return_loan(reader_, samples.data(), n);
     if (static_cast<size_t>(n) < want) break;
@@ -167,7 +167,7 @@ uint64_t Reader<Message>::samplesLost() const {
   return total;
 }
 
-#define STLIO_ENDPOINTS(Message) \
+#define STLIO_ENDPOINTS(Message)  \
   template class Writer<Message>; \
   template class Reader<Message>;
 STLIO_ENDPOINTS(io::ImuMessage)

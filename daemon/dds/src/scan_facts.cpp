@@ -4,20 +4,24 @@ namespace stlio::dds {
 namespace {
 
 // One list of (facts member, result member) pairs serves both directions.
-#define STLIO_FACT_PAIRS(X)                                                                  \
-  X(propagate_ms, times.propagate) X(undistort_ms, times.undistort)                           \
-  X(downsample_ms, times.downsample) X(stability_ms, times.stability)                         \
-  X(registration_ms, times.registration) X(map_update_ms, times.map_update)                   \
-  X(mapping_ms, times.mapping) X(downsampled_points, downsampled_points)                      \
-  X(matched_points, matched_points) X(iterations, iterations)                                 \
-  X(degeneracy_rotation, degeneracy_rotation) X(degeneracy_position, degeneracy_position)     \
-  X(condition_rotation, condition_rotation) X(condition_position, condition_position)         \
-  X(stable, stability.stable) X(unstable, stability.unstable)                                 \
-  X(unreliable, stability.unreliable) X(searches, stability.searches) X(fits, stability.fits) \
-  X(clusters, mapping.clusters) X(dynamic_clusters, mapping.dynamic)                          \
-  X(false_positive_clusters, mapping.false_positive) X(small_clusters, mapping.too_small)     \
-  X(outlier_clusters, mapping.outliers) X(noise_points, mapping.noise_points)                 \
-  X(grown_points, mapping.grown_points) X(map_points, mapping.map_points)
+#define STLIO_FACT_PAIRS(X)                                                                       \
+  X(propagate_ms, times.propagate)                                                                \
+  X(undistort_ms, times.undistort) X(downsample_ms, times.downsample) X(                          \
+      stability_ms, times.stability) X(registration_ms, times.registration)                       \
+      X(map_update_ms, times.map_update) X(mapping_ms, times.mapping) X(                          \
+          downsampled_points, downsampled_points) X(matched_points, matched_points)               \
+          X(iterations, iterations) X(degeneracy_rotation, degeneracy_rotation) X(                \
+              degeneracy_position, degeneracy_position) X(condition_rotation, condition_rotation) \
+              X(condition_position, condition_position) X(stable, stability.stable)               \
+                  X(unstable, stability.unstable) X(unreliable, stability.unreliable)             \
+                      X(searches, stability.searches) X(fits, stability.fits)                     \
+                          X(clusters, mapping.clusters) X(dynamic_clusters, mapping.dynamic)      \
+                              X(false_positive_clusters, mapping.false_positive)                  \
+                                  X(small_clusters, mapping.too_small)                            \
+                                      X(outlier_clusters, mapping.outliers)                       \
+                                          X(noise_points, mapping.noise_points)                   \
+                                              X(grown_points, mapping.grown_points)               \
+                                                  X(map_points, mapping.map_points)
 
 template <class To, class From>
 To as(From value) {
@@ -46,27 +50,37 @@ void restoreFacts(const ScanFacts& f, ScanResult& r) {
 
 TrackingState trackingState(LioState s) {
   switch (s) {
-    case LioState::kInitialising: return TrackingState::kInitialising;
-    case LioState::kTracking: return TrackingState::kTracking;
-    case LioState::kDegraded: return TrackingState::kDegraded;
+    case LioState::kInitialising:
+      return TrackingState::kInitialising;
+    case LioState::kTracking:
+      return TrackingState::kTracking;
+    case LioState::kDegraded:
+      return TrackingState::kDegraded;
   }
   return TrackingState::kLost;
 }
 
 LioState lioState(TrackingState s) {
   switch (s) {
-    case TrackingState::kInitialising: return LioState::kInitialising;
-    case TrackingState::kTracking: return LioState::kTracking;
-    default: return LioState::kDegraded;
+    case TrackingState::kInitialising:
+      return LioState::kInitialising;
+    case TrackingState::kTracking:
+      return LioState::kTracking;
+    default:
+      return LioState::kDegraded;
   }
 }
 
 const char* toString(TrackingState s) {
   switch (s) {
-    case TrackingState::kInitialising: return "initialising";
-    case TrackingState::kTracking: return "tracking";
-    case TrackingState::kDegraded: return "degraded";
-    case TrackingState::kLost: return "lost";
+    case TrackingState::kInitialising:
+      return "initialising";
+    case TrackingState::kTracking:
+      return "tracking";
+    case TrackingState::kDegraded:
+      return "degraded";
+    case TrackingState::kLost:
+      return "lost";
   }
   return "lost";
 }

@@ -17,12 +17,12 @@ namespace stlio::dds {
 template <class Message>
 struct Wire;
 
-#define STLIO_WIRE(Message, CType)                          \
-  template <>                                                \
-  struct Wire<Message> {                                     \
-    using Sample = CType;                                    \
-    static const dds_topic_descriptor_t* descriptor();       \
-    static Message fromDds(const Sample& sample);            \
+#define STLIO_WIRE(Message, CType)                                          \
+  template <>                                                               \
+  struct Wire<Message> {                                                    \
+    using Sample = CType;                                                   \
+    static const dds_topic_descriptor_t* descriptor();                      \
+    static Message fromDds(const Sample& sample);                           \
     static dds_return_t write(dds_entity_t writer, const Message& message); \
   }
 
@@ -39,6 +39,8 @@ STLIO_WIRE(StatusMessage, stlio_msgs_msg_dds__Status_);
 io::Header headerFromDds(const std_msgs_msg_dds__Header_& header);
 std_msgs_msg_dds__Header_ headerToDds(const io::Header& header);  // points into `header`
 inline char* cString(const std::string& text) { return const_cast<char*>(text.c_str()); }
-inline std::string fromCString(const char* text) { return text ? std::string(text) : std::string(); }
+inline std::string fromCString(const char* text) {
+  return text ? std::string(text) : std::string();
+}
 
 }  // namespace stlio::dds

@@ -16,13 +16,15 @@ Seq borrowed(const T* data, size_t size) {
 }
 
 // ScanFacts' numeric members, the same names on both sides.
-#define STLIO_SCAN_FACTS_NUMBERS(X)                                                           \
-  X(pose_time) X(propagate_ms) X(undistort_ms) X(downsample_ms) X(stability_ms)                \
-  X(registration_ms) X(map_update_ms) X(mapping_ms) X(decode_ms) X(latency_ms)                 \
-  X(downsampled_points) X(matched_points) X(iterations) X(degeneracy_rotation)                 \
-  X(degeneracy_position) X(condition_rotation) X(condition_position) X(stable) X(unstable)     \
-  X(unreliable) X(searches) X(fits) X(clusters) X(dynamic_clusters) X(false_positive_clusters) \
-  X(small_clusters) X(outlier_clusters) X(noise_points) X(grown_points) X(map_points)
+#define STLIO_SCAN_FACTS_NUMBERS(X)                                                              \
+  X(pose_time)                                                                                   \
+  X(propagate_ms) X(undistort_ms) X(downsample_ms) X(stability_ms) X(registration_ms)            \
+      X(map_update_ms) X(mapping_ms) X(decode_ms) X(latency_ms) X(downsampled_points)            \
+          X(matched_points) X(iterations) X(degeneracy_rotation) X(degeneracy_position)          \
+              X(condition_rotation) X(condition_position) X(stable) X(unstable) X(unreliable)    \
+                  X(searches) X(fits) X(clusters) X(dynamic_clusters) X(false_positive_clusters) \
+                      X(small_clusters) X(outlier_clusters) X(noise_points) X(grown_points)      \
+                          X(map_points)
 
 // Eigen's float vectors and the IDL's Point3f_ have the same layout: three packed floats.
 static_assert(sizeof(Eigen::Vector3f) == sizeof(stlio_msgs_msg_dds__Point3f_));
@@ -30,7 +32,8 @@ static_assert(sizeof(RegionKey) == sizeof(stlio_msgs_msg_dds__VoxelKey_));
 
 std::vector<Eigen::Vector3f> pointsFromDds(const dds_sequence_stlio_msgs_msg_dds__Point3f_& s) {
   std::vector<Eigen::Vector3f> out(s._length);
-  for (uint32_t i = 0; i < s._length; ++i) out[i] = {s._buffer[i].x, s._buffer[i].y, s._buffer[i].z};
+  for (uint32_t i = 0; i < s._length; ++i)
+    out[i] = {s._buffer[i].x, s._buffer[i].y, s._buffer[i].z};
   return out;
 }
 
@@ -135,10 +138,11 @@ const dds_topic_descriptor_t* Wire<StatusMessage>::descriptor() {
   return &stlio_msgs_msg_dds__Status__desc;
 }
 
-#define STLIO_STATUS_NUMBERS(X)                                                             \
-  X(uptime_s) X(imu_rate_hz) X(points_rate_hz) X(odometry_rate_hz) X(imu_received)           \
-  X(scans_received) X(scans_processed) X(scans_dropped) X(scans_rejected) X(imu_rejected)    \
-  X(queue_overflows) X(condition_rotation) X(condition_position) X(map_version) X(map_points)
+#define STLIO_STATUS_NUMBERS(X)                                                                \
+  X(uptime_s)                                                                                  \
+  X(imu_rate_hz) X(points_rate_hz) X(odometry_rate_hz) X(imu_received) X(scans_received)       \
+      X(scans_processed) X(scans_dropped) X(scans_rejected) X(imu_rejected) X(queue_overflows) \
+          X(condition_rotation) X(condition_position) X(map_version) X(map_points)
 
 StatusMessage Wire<StatusMessage>::fromDds(const Sample& s) {
   StatusMessage m;
@@ -172,8 +176,8 @@ dds_return_t Wire<StatusMessage>::write(dds_entity_t writer, const StatusMessage
 #define STLIO_TO(name) s.name = m.name;
   STLIO_STATUS_NUMBERS(STLIO_TO)
 #undef STLIO_TO
-  s.latency = borrowed<dds_sequence_stlio_msgs_msg_dds__StageLatency_>(latency.data(),
-                                                                       latency.size());
+  s.latency =
+      borrowed<dds_sequence_stlio_msgs_msg_dds__StageLatency_>(latency.data(), latency.size());
   s.queues = borrowed<dds_sequence_stlio_msgs_msg_dds__QueueDepth_>(queues.data(), queues.size());
   return dds_write(writer, &s);
 }

@@ -20,17 +20,17 @@ struct Topics {
 };
 
 struct DdsConfig {
-  uint32_t domain = 0;         // ROS_DOMAIN_ID
-  bool input_reliable = false; // false: BEST_EFFORT, what ROS drivers publish (matches both)
-  int input_depth = 5;         // KEEP_LAST depth of the input readers' histories
+  uint32_t domain = 0;          // ROS_DOMAIN_ID
+  bool input_reliable = false;  // false: BEST_EFFORT, what ROS drivers publish (matches both)
+  int input_depth = 5;          // KEEP_LAST depth of the input readers' histories
   Topics topics;
 };
 
 struct QueueConfig {
-  int imu = 8192;   // IMU samples
-  int clouds = 4;   // raw clouds waiting for the decoder
-  int scans = 2;    // decoded scans waiting for the estimator (scans beyond are dropped)
-  int outputs = 64; // results waiting for the publisher
+  int imu = 8192;    // IMU samples
+  int clouds = 4;    // raw clouds waiting for the decoder
+  int scans = 2;     // decoded scans waiting for the estimator (scans beyond are dropped)
+  int outputs = 64;  // results waiting for the publisher
 };
 
 struct DaemonConfig {

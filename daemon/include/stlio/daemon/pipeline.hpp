@@ -3,7 +3,8 @@
 // single-producer / single-consumer queues (moodycamel::ReaderWriterQueue); no mutex anywhere.
 //
 //   pushImu (IMU reader's callback) ───────────────────────────┐
-//   pushCloud (cloud reader's callback) → [clouds] → decode → [scans] → estimate → [outputs] → publish
+//   pushCloud (cloud reader's callback) → [clouds] → decode → [scans] → estimate → [outputs] →
+//   publish
 //
 // IMU is never dropped: its queue holds many seconds and the estimator takes it before anything
 // else. When the estimator falls behind, whole scans are dropped by one policy, "drop newest":
@@ -30,10 +31,10 @@ struct PipelineConfig {
   LioConfig lio;
   io::CloudDecodeOptions decode;
   AccelUnit accel_unit = AccelUnit::kMetersPerSecondSquared;
-  size_t imu_queue = 8192;   // IMU samples (40 s at 200 Hz): never expected to fill
-  size_t cloud_queue = 4;    // raw clouds waiting for the decoder
-  size_t scan_queue = 2;     // decoded scans waiting for the estimator: the drop point
-  size_t output_queue = 64;  // results waiting for the publisher
+  size_t imu_queue = 8192;     // IMU samples (40 s at 200 Hz): never expected to fill
+  size_t cloud_queue = 4;      // raw clouds waiting for the decoder
+  size_t scan_queue = 2;       // decoded scans waiting for the estimator: the drop point
+  size_t output_queue = 64;    // results waiting for the publisher
   double status_period = 1.0;  // s between status reports
 };
 

@@ -1,0 +1,24 @@
+# stliod's default configuration. Every key is documented in daemon/README.md; absent keys keep
+# their defaults. Relative paths are resolved against this file's folder.
+sensor: sensors/vlp16.yaml      # the sensor YAML (same file and keys as stlio-run's --config)
+dds:
+  domain: 0                     # ROS_DOMAIN_ID
+  input_reliability: best_effort  # what ROS 2 drivers publish; reliable for a lossless replay
+  input_depth: 5
+  topics:
+    imu: rt/imu
+    points: rt/points
+    odometry: rt/stlio/odometry
+    labels: rt/stlio/labels
+    map_delta: rt/stlio/map_delta
+    map_snapshot: rt/stlio/map_snapshot
+    status: rt/stlio/status
+queues:
+  imu: 8192
+  clouds: 4
+  scans: 2
+  outputs: 64
+status_period: 1.0
+snapshot_period: 5.0
+delta_history: 200
+state_dir: ""                   # empty: no state files (the systemd unit passes --state-dir)

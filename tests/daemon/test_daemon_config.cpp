@@ -1,0 +1,80 @@
+// stliod's YAML: defaults, the sensor path relative to the file, and errors that name the key.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "stlio/daemon/daemon_config.hpp"
+
+using namespace stlio;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string writeConfig(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::path(STLIO_TEST_DATA_DIR) / "daemon_config";
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string sensor() { return std::string(STLIO_SOURCE_DIR) + "/config/sensors/vlp16.yaml"; }
+
+}  // namespace
+
+TEST_CASE("the shipped daemon configs load, with the documented defaults") {
+  const daemon::DaemonConfig c =
+      daemon::loadDaemonConfig(std::string(STLIO_SOURCE_DIR) + "/config/stliod.yaml");
+  CHECK(fs::equivalent(c.sensor_path, sensor()));
+  CHECK(c.dds.domain == 0);
+  CHECK_FALSE(c.dds.input_reliable);
+  CHECK(c.dds.topics.imu == "rt/imu");
+  CHECK(c.dds.topics.points == "rt/points");
+  CHECK(c.dds.topics.odometry == "rt/stlio/odometry");
+  CHECK(c.queues.scans == 2);
+  CHECK(c.status_period == 1.0);
+  CHECK(c.state_dir.empty());
+  const daemon::DaemonConfig demo =
+      daemon::loadDaemonConfig(std::string(STLIO_SOURCE_DIR) + "/config/demo/stliod.yaml");
+  CHECK(demo.dds.input_reliable);
+  CHECK(demo.dds.domain == 42);
+}
+
+TEST_CASE("a minimal daemon config needs only the sensor") {
+  const daemon::DaemonConfig c =
+      daemon::loadDaemonConfig(writeConfig("minimal.yaml", "sensor: " + sensor() + "\n"));
+  CHECK(c.dds.topics.status == "rt/stlio/status");
+  CHECK(c.queues.imu == 8192);
+  CHECK(c.delta_history == 200);
+  CHECK(c.sensor.lio.downsample_voxel > 0);
+}
+
+TEST_CASE("daemon config errors name the key") {
+  using Catch::Contains;
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(writeConfig("none.yaml", "dds:\n  domain: 1\n")),
+                    Contains("sensor"));
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(
+                        writeConfig("typo.yaml", "sensor: " + sensor() + "\nstatus_perod: 1\n")),
+                    Contains("status_perod"));
+  CHECK_THROWS_WITH(
+      daemon::loadDaemonConfig(writeConfig(
+          "reliability.yaml", "sensor: " + sensor() + "\ndds:\n  input_reliability: sure\n")),
+      Contains("input_reliability") && Contains("sure"));
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(writeConfig(
+                        "domain.yaml", "sensor: " + sensor() + "\ndds:\n  domain: 300\n")),
+                    Contains("domain"));
+  CHECK_THROWS_WITH(
+      daemon::loadDaemonConfig(
+          writeConfig("topic.yaml", "sensor: " + sensor() + "\ndds:\n  topics:\n    imu: \"\"\n")),
+      Contains("imu") && Contains("empty"));
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(writeConfig(
+                        "queue.yaml", "sensor: " + sensor() + "\nqueues:\n  scans: 0\n")),
+                    Contains("scans"));
+  CHECK_THROWS_WITH(
+      daemon::loadDaemonConfig(writeConfig("nosensor.yaml", "sensor: missing.yaml\n")),
+      Contains("missing.yaml"));
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig("/nonexistent/stliod.yaml"),
+                    Contains("/nonexistent/stliod.yaml"));
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(writeConfig("list.yaml", "- a\n- b\n")),
+                    Contains("map"));
+}
