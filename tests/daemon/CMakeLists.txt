@@ -7,7 +7,7 @@ stlio_add_test(test_daemon_pipeline
   LIBS stlio_daemon stlio_sim stlio_io)
 
 stlio_add_test(test_daemon_e2e
-  SOURCES test_dds_end_to_end.cpp background_process.cpp ../run/run_test_data.cpp
+  SOURCES test_dds_end_to_end.cpp test_daemon_process.cpp background_process.cpp ../run/run_test_data.cpp
           ../eval/run_program.cpp
   LIBS stlio_record stlio_dds stlio_run stlio_sim stlio_io
   PROPERTIES ENVIRONMENT "${STLIO_DAEMON_TEST_ENV}")
