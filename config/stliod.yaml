@@ -18,6 +18,7 @@ queues:
   clouds: 4
   scans: 2
   outputs: 64
+  imu_wait: 20
 status_period: 1.0
 snapshot_period: 5.0
 delta_history: 200

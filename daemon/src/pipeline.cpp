@@ -128,7 +128,16 @@ struct Pipeline::Impl {
       DecodedScan d;
       while (scan_queue.try_dequeue(d)) {
         worked = true;
-        if (d.scan) lio.addScan(std::move(*d.scan));
+        if (d.scan) {
+          // Scans the IMU does not cover yet wait inside the estimator; without IMU they would
+          // pile up there unseen, so beyond the bound they are dropped like a full queue's.
+          if (lio.queuedScans() >= config.imu_wait_scans) {
+            ++scans_dropped;
+            ++scans_dropped_waiting_for_imu;
+            continue;
+          }
+          lio.addScan(std::move(*d.scan));
+        }
         in_flight.push_back(std::move(d.output));
       }
       while (lio.ready()) {
@@ -224,6 +233,7 @@ struct Pipeline::Impl {
       last_message = "scan stamped " + std::to_string(out.header.stamp_ns) +
                      " ns not decoded: " + out.decode_error;
     }
+
     publish_latency.add(msBetween(start, end));
     end_to_end_latency.add(msBetween(out.arrival, end));
   }
@@ -236,6 +246,9 @@ struct Pipeline::Impl {
                             .count();
     s.state = forced_state ? forced_state : dds::toString(state);
     s.message = last_message;
+    if (const uint64_t waited = scans_dropped_waiting_for_imu; waited > 0)
+      s.message += (s.message.empty() ? "" : "; ") + std::to_string(waited) +
+                   " scans dropped waiting for IMU data";
     s.uptime_s = msBetween(started, now) * 1e-3;
     const uint64_t imu = imu_received, scans = scans_received;
     s.imu_rate_hz = static_cast<double>(imu - period_imu_mark) / period;
@@ -297,6 +310,7 @@ struct Pipeline::Impl {
   // Input side: written by the callbacks and the decoder, read by the status report.
   std::atomic<uint64_t> imu_received{0}, imu_rejected{0}, imu_overflows{0};
   std::atomic<uint64_t> scans_received{0}, scans_dropped{0}, scans_rejected{0};
+  std::atomic<uint64_t> scans_dropped_waiting_for_imu{0};
   std::atomic<uint64_t> scans_published{0};
   uint64_t next_index = 0;                 // cloud callback only
   int64_t last_imu_stamp_ns = INT64_MIN;   // IMU callback only

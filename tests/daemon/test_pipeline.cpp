@@ -63,7 +63,8 @@ class CollectingSink : public daemon::ScanSink {
 TEST_CASE("the pipeline gives the serial estimator's results, every scan once, in input order") {
   const Recording rec = recording("order");
   daemon::PipelineConfig config = pipelineConfig();
-  config.cloud_queue = config.scan_queue = 1024;  // nothing dropped: this case is about order
+  // Nothing dropped: this case is about order (the clouds may run far ahead of the IMU here).
+  config.cloud_queue = config.scan_queue = config.imu_wait_scans = 1024;
   // Serial reference: the estimator fed in bag order on this thread.
   std::vector<ScanResult> serial;
   {
@@ -186,4 +187,27 @@ TEST_CASE("IMU samples out of order, repeated or not finite are refused and coun
   const daemon::Pipeline::Counters c = pipeline.counters();
   CHECK(c.imu_received == 5);
   CHECK(c.imu_rejected == 3);
+}
+
+TEST_CASE("without IMU, scans wait in the estimator up to a bound and the rest are dropped") {
+  const Recording rec = recording("no_imu");
+  daemon::PipelineConfig config = pipelineConfig();
+  config.cloud_queue = config.scan_queue = 1024;
+  config.imu_wait_scans = 5;
+  CollectingSink sink;
+  daemon::Pipeline::Counters c;
+  {
+    daemon::Pipeline pipeline(config, sink);
+    for (size_t i = 0; i < 12; ++i) pipeline.pushCloud(io::PointCloud2Message(rec.clouds[i]));
+    pipeline.stop();
+    c = pipeline.counters();
+  }
+  CHECK(c.scans_received == 12);
+  CHECK(c.scans_dropped == 7);
+  REQUIRE(sink.outputs.size() == 5);
+  for (const daemon::ScanOutput& out : sink.outputs) {
+    REQUIRE(out.result.has_value());  // returned at the end, without a pose
+    CHECK_FALSE(out.result->has_pose);
+  }
+  CHECK(sink.statuses.back().message.find("waiting for IMU") != std::string::npos);
 }

@@ -27,10 +27,11 @@ struct DdsConfig {
 };
 
 struct QueueConfig {
-  int imu = 8192;    // IMU samples
-  int clouds = 4;    // raw clouds waiting for the decoder
-  int scans = 2;     // decoded scans waiting for the estimator (scans beyond are dropped)
-  int outputs = 64;  // results waiting for the publisher
+  int imu = 8192;     // IMU samples
+  int clouds = 4;     // raw clouds waiting for the decoder
+  int scans = 2;      // decoded scans waiting for the estimator (scans beyond are dropped)
+  int outputs = 64;   // results waiting for the publisher
+  int imu_wait = 20;  // scans waiting in the estimator for IMU data (beyond: dropped)
 };
 
 struct DaemonConfig {

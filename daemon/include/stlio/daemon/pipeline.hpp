@@ -35,6 +35,7 @@ struct PipelineConfig {
   size_t cloud_queue = 4;      // raw clouds waiting for the decoder
   size_t scan_queue = 2;       // decoded scans waiting for the estimator: the drop point
   size_t output_queue = 64;    // results waiting for the publisher
+  size_t imu_wait_scans = 20;  // scans waiting in the estimator for IMU (2 s at 10 Hz)
   double status_period = 1.0;  // s between status reports
 };
 
