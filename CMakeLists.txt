@@ -22,6 +22,9 @@ set(STLIO_SANITIZE "" CACHE STRING "Build with -fsanitize=<value> (thread, addre
 if(STLIO_SANITIZE)
   add_compile_options(-fsanitize=${STLIO_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${STLIO_SANITIZE})
+  if(STLIO_SANITIZE MATCHES "thread")
+    add_compile_definitions(STLIO_TSAN)
+  endif()
 endif()
 
 # Warnings as errors for project code only: third-party headers are included as SYSTEM.

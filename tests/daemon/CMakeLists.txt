@@ -1,10 +1,11 @@
 # stliod: config and pipeline tests (no DDS) and the end-to-end cases over loopback DDS with
 # stlio-replay and stlio-record as separate processes.
+find_package(TBB REQUIRED)
 set(STLIO_DAEMON_TEST_ENV
     "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 stlio_add_test(test_daemon_pipeline
   SOURCES test_pipeline.cpp test_daemon_config.cpp ../run/run_test_data.cpp
-  LIBS stlio_daemon stlio_sim stlio_io)
+  LIBS stlio_daemon stlio_sim stlio_io TBB::tbb)
 
 stlio_add_test(test_daemon_e2e
   SOURCES test_dds_end_to_end.cpp test_daemon_process.cpp background_process.cpp ../run/run_test_data.cpp

@@ -7,7 +7,13 @@
 
 namespace stlio::test {
 
-inline std::string program(const char* path) { return path; }
+// A fresh folder for one test case under STLIO_TEST_DATA_DIR.
+inline std::string caseDir(const std::string& name) {
+  const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/daemon_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 
 // A daemon config for `domain` that reads `sensor` reliably (no loss on a flow-controlled replay)
 // and writes its state files to DIR/state. `extra` lines are appended as they are.

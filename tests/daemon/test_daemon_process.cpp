@@ -17,6 +17,7 @@
 
 namespace fs = std::filesystem;
 using stlio::test::BackgroundProcess;
+using stlio::test::caseDir;
 using stlio::test::waitUntil;
 
 namespace {
@@ -51,13 +52,6 @@ class NotifySocket {
   std::string path_, text_;
   int fd_ = -1;
 };
-
-std::string caseDir(const std::string& name) {
-  const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/daemon_" + name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::string sensor() { return std::string(STLIO_SOURCE_DIR) + "/config/sensors/vlp16.yaml"; }
 

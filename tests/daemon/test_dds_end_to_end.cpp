@@ -21,16 +21,10 @@ namespace fs = std::filesystem;
 using namespace stlio;
 using stlio::eval::test::runProgram;
 using stlio::test::BackgroundProcess;
+using stlio::test::caseDir;
 using stlio::test::waitUntil;
 
 namespace {
-
-std::string caseDir(const std::string& name) {
-  const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/daemon_" + name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::vector<std::string> replayArgs(const std::string& bag, int domain) {
   return {STLIO_REPLAY_PROGRAM, bag, "--fast", "--domain", std::to_string(domain), "-q"};

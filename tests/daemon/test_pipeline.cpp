@@ -1,6 +1,8 @@
 // The daemon's pipeline without DDS: its threads give the serial estimator's results, one output
 // per accepted scan in input order; when the estimator falls behind, whole scans are dropped and
 // counted; bad IMU samples are refused. (Also built with -fsanitize=thread: tools/tsan.sh.)
+#include <tbb/global_control.h>
+
 #include <catch2/catch.hpp>
 #include <limits>
 #include <thread>
@@ -38,6 +40,13 @@ Recording recording(const std::string& name) {
   io::BagReader(bag).read({}, h);
   return out;
 }
+
+// Under TSan (tools/sanitize.sh) the estimator's own TBB loops run on the calling thread: TBB
+// is not instrumented, so TSan would take its work-stealing for races (and crawl). What is
+// checked is the pipeline's threads and queues, which do not use TBB.
+#ifdef STLIO_TSAN
+const tbb::global_control kOneTbbThread(tbb::global_control::max_allowed_parallelism, 1);
+#endif
 
 daemon::PipelineConfig pipelineConfig() {
   const run::RunConfig sensor = run::loadRunConfig(run::test::sensorConfig("vlp16"));

@@ -1,6 +1,8 @@
 #include "stlio/dds/endpoint.hpp"
 
 #include <array>
+#include <atomic>
+#include <thread>
 
 #include "stlio/dds/dds_error.hpp"
 #include "wire.hpp"
@@ -74,8 +76,13 @@ uint32_t Writer<Message>::matchedReaders() const {
 // --- Reader
 template <class Message>
 struct Reader<Message>::Listening {
-  Reader* reader = nullptr;
   Callback callback;
+  // Set (release) before the reader exists and read (acquire) by every callback: the order that
+  // Cyclone's own locks guarantee, made visible to ThreadSanitizer.
+  std::atomic<bool> armed{false};
+  // Callbacks running: each one's end (release) is seen by the destructor (acquire) before the
+  // callback's state goes. Cyclone's dds_delete already waits for them; this makes it visible.
+  std::atomic<int> running{0};
   dds_listener_t* listener = nullptr;
   ~Listening() {
     if (listener) dds_delete_listener(listener);
@@ -91,12 +98,21 @@ Reader<Message>::Reader(const Participant& participant, const std::string& topic
   dds_listener_t* listener = nullptr;
   if (on_sample) {
     listening_ = std::make_unique<Listening>();
-    listening_->reader = this;
     listening_->callback = std::move(on_sample);
     listener = listening_->listener = dds_create_listener(listening_.get());
-    dds_lset_data_available(listener, [](dds_entity_t, void* arg) {
-      static_cast<Listening*>(arg)->reader->deliverAll();
+    // The reader handle comes as the argument: data may arrive before reader_ is assigned.
+    dds_lset_data_available(listener, [](dds_entity_t reader, void* arg) {
+      auto* l = static_cast<Listening*>(arg);
+      if (!l->armed.load(std::memory_order_acquire)) return;
+      l->running.fetch_add(1, std::memory_order_acquire);
+      for (;;) {
+        std::vector<Message> batch = takeFrom(reader, 16);
+        if (batch.empty()) break;
+        for (Message& m : batch) l->callback(std::move(m));
+      }
+      l->running.fetch_sub(1, std::memory_order_release);
     });
+    listening_->armed.store(true, std::memory_order_release);
   }
   reader_ = checked(dds_create_reader(participant.handle(), topic_handle_, q.get(), listener),
                     "cannot create a reader on '" + topic + "'");
@@ -110,11 +126,18 @@ Reader<Message>::~Reader() {
   dds_delete(waitset_);
   dds_delete(read_condition_);
   dds_delete(reader_);  // returns once a running listener callback has finished
+  while (listening_ && listening_->running.load(std::memory_order_acquire) != 0)
+    std::this_thread::yield();
   dds_delete(topic_handle_);
 }
 
 template <class Message>
 std::vector<Message> Reader<Message>::take(size_t max_samples) {
+  return takeFrom(reader_, max_samples);
+}
+
+template <class Message>
+std::vector<Message> Reader<Message>::takeFrom(int32_t reader, size_t max_samples) {
   std::vector<Message> out;
   constexpr size_t kBatch = 16;
   std::array<void*, kBatch> samples{};
@@ -122,26 +145,17 @@ std::vector<Message> Reader<Message>::take(size_t max_samples) {
   while (out.size() < max_samples) {
     samples.fill(nullptr);  // null buffers: Cyclone lends its own
     const size_t want = std::min(kBatch, max_samples - out.size());
-    const dds_return_t n = dds_take(reader_, samples.data(), infos.data(), want, want);
+    const dds_return_t n = dds_take(reader, samples.data(), infos.data(), want, want);
     if (n <= 0) break;
     for (dds_return_t i = 0; i < n; ++i) {
       if (infos[i].valid_data)
         out.push_back(Wire<Message>::fromDds(
             *static_cast<const typename Wire<Message>::Sample*>(samples[i])));
     }
-    dds_return_loan(reader_, samples.data(), n);
+    dds_return_loan(reader, samples.data(), n);
     if (static_cast<size_t>(n) < want) break;
   }
   return out;
-}
-
-template <class Message>
-void Reader<Message>::deliverAll() {
-  for (;;) {
-    std::vector<Message> batch = take(16);
-    if (batch.empty()) return;
-    for (Message& m : batch) listening_->callback(std::move(m));
-  }
 }
 
 template <class Message>

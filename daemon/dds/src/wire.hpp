@@ -38,6 +38,15 @@ STLIO_WIRE(StatusMessage, stlio_msgs_msg_dds__Status_);
 // Shared by both wire files.
 io::Header headerFromDds(const std_msgs_msg_dds__Header_& header);
 std_msgs_msg_dds__Header_ headerToDds(const io::Header& header);  // points into `header`
+// A C sequence over a C++ buffer it does not own (never freed by Cyclone: _release false).
+template <class Seq, class T>
+inline Seq borrowed(const T* data, size_t size) {
+  Seq s{};
+  s._maximum = s._length = static_cast<uint32_t>(size);
+  s._buffer = const_cast<T*>(data);
+  s._release = false;
+  return s;
+}
 inline char* cString(const std::string& text) { return const_cast<char*>(text.c_str()); }
 inline std::string fromCString(const char* text) {
   return text ? std::string(text) : std::string();

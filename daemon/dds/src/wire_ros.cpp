@@ -6,15 +6,6 @@
 namespace stlio::dds {
 namespace {
 
-template <class Seq, class T>
-Seq borrowed(const T* data, size_t size) {
-  Seq s{};
-  s._maximum = s._length = static_cast<uint32_t>(size);
-  s._buffer = const_cast<T*>(data);
-  s._release = false;
-  return s;
-}
-
 geometry_msgs_msg_dds__Vector3_ vector3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 Eigen::Vector3d vector3(const geometry_msgs_msg_dds__Vector3_& v) { return {v.x, v.y, v.z}; }
 geometry_msgs_msg_dds__Quaternion_ quaternion(const Eigen::Quaterniond& q) {

@@ -6,25 +6,16 @@
 namespace stlio::dds {
 namespace {
 
-template <class Seq, class T>
-Seq borrowed(const T* data, size_t size) {
-  Seq s{};
-  s._maximum = s._length = static_cast<uint32_t>(size);
-  s._buffer = const_cast<T*>(data);
-  s._release = false;
-  return s;
-}
-
 // ScanFacts' numeric members, the same names on both sides.
-#define STLIO_SCAN_FACTS_NUMBERS(X)                                                              \
-  X(pose_time)                                                                                   \
-  X(propagate_ms) X(undistort_ms) X(downsample_ms) X(stability_ms) X(registration_ms)            \
-      X(map_update_ms) X(mapping_ms) X(decode_ms) X(latency_ms) X(downsampled_points)            \
-          X(matched_points) X(iterations) X(degeneracy_rotation) X(degeneracy_position)          \
-              X(condition_rotation) X(condition_position) X(stable) X(unstable) X(unreliable)    \
-                  X(searches) X(fits) X(clusters) X(dynamic_clusters) X(false_positive_clusters) \
-                      X(small_clusters) X(outlier_clusters) X(noise_points) X(grown_points)      \
-                          X(map_points)
+#define STLIO_SCAN_FACTS_NUMBERS(X)                                                            \
+  X(pose_time)                                                                                 \
+  X(propagate_ms)                                                                              \
+  X(undistort_ms) X(downsample_ms) X(stability_ms) X(registration_ms) X(map_update_ms)         \
+      X(mapping_ms) X(decode_ms) X(latency_ms) X(downsampled_points) X(matched_points)         \
+          X(iterations) X(degeneracy_rotation) X(degeneracy_position) X(condition_rotation)    \
+              X(condition_position) X(stable) X(unstable) X(unreliable) X(searches) X(fits)    \
+                  X(clusters) X(dynamic_clusters) X(false_positive_clusters) X(small_clusters) \
+                      X(outlier_clusters) X(noise_points) X(grown_points) X(map_points)
 
 // Eigen's float vectors and the IDL's Point3f_ have the same layout: three packed floats.
 static_assert(sizeof(Eigen::Vector3f) == sizeof(stlio_msgs_msg_dds__Point3f_));
@@ -138,11 +129,12 @@ const dds_topic_descriptor_t* Wire<StatusMessage>::descriptor() {
   return &stlio_msgs_msg_dds__Status__desc;
 }
 
-#define STLIO_STATUS_NUMBERS(X)                                                                \
-  X(uptime_s)                                                                                  \
-  X(imu_rate_hz) X(points_rate_hz) X(odometry_rate_hz) X(imu_received) X(scans_received)       \
-      X(scans_processed) X(scans_dropped) X(scans_rejected) X(imu_rejected) X(queue_overflows) \
-          X(condition_rotation) X(condition_position) X(map_version) X(map_points)
+#define STLIO_STATUS_NUMBERS(X)                                                                   \
+  X(uptime_s)                                                                                     \
+  X(imu_rate_hz)                                                                                  \
+  X(points_rate_hz) X(odometry_rate_hz) X(imu_received) X(scans_received) X(scans_processed)      \
+      X(scans_dropped) X(scans_rejected) X(imu_rejected) X(queue_overflows) X(condition_rotation) \
+          X(condition_position) X(map_version) X(map_points)
 
 StatusMessage Wire<StatusMessage>::fromDds(const Sample& s) {
   StatusMessage m;

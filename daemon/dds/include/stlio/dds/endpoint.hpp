@@ -56,7 +56,7 @@ class Reader {
 
  private:
   struct Listening;
-  void deliverAll();
+  static std::vector<Message> takeFrom(int32_t reader, size_t max_samples);
   std::string topic_;
   int32_t topic_handle_ = 0, reader_ = 0, waitset_ = 0, read_condition_ = 0;
   std::unique_ptr<Listening> listening_;
