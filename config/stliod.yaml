@@ -16,9 +16,9 @@ dds:
 queues:
   imu: 8192
   clouds: 4
-  scans: 2
+  scans: 4
   outputs: 64
-  imu_wait: 20
+  held_scans: 20
 status_period: 1.0
 snapshot_period: 5.0
 delta_history: 200

@@ -11,6 +11,7 @@ add_library(stlio_daemon STATIC
   src/daemon_config.cpp
   src/pipeline.cpp
   src/dds_publisher.cpp
+  src/map_snapshots.cpp
 )
 target_include_directories(stlio_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -45,7 +45,7 @@ void readQueues(StrictMap m, QueueConfig& q) {
   q.clouds = m.integer("clouds", q.clouds, 1, 1024);
   q.scans = m.integer("scans", q.scans, 1, 1024);
   q.outputs = m.integer("outputs", q.outputs, 1, 4096);
-  q.imu_wait = m.integer("imu_wait", q.imu_wait, 1, 10000);
+  q.held_scans = m.integer("held_scans", q.held_scans, 1, 10000);
   m.finish();
 }
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "map_snapshots.hpp"
 #include "stlio/dds/dds_error.hpp"
 #include "stlio/dds/scan_facts.hpp"
 #include "stlio/io/pcd.hpp"
@@ -29,12 +30,14 @@ void writeAtomically(const std::string& path, const Write& write) {
 
 DdsPublisher::DdsPublisher(const dds::Participant& participant, const DaemonConfig& config)
     : frames_(config.sensor.output),
-      snapshot_period_(config.snapshot_period),
       odometry_(participant, config.dds.topics.odometry, dds::reliableQos(10)),
       labels_(participant, config.dds.topics.labels, dds::reliableQos(10)),
       deltas_(participant, config.dds.topics.map_delta, dds::latchedQos(config.delta_history)),
       snapshots_(participant, config.dds.topics.map_snapshot, dds::latchedQos(1)),
-      status_(participant, config.dds.topics.status, dds::reliableQos(5)) {}
+      status_(participant, config.dds.topics.status, dds::reliableQos(5)),
+      map_(std::make_unique<MapSnapshots>(snapshots_, config.snapshot_period)) {}
+
+DdsPublisher::~DdsPublisher() = default;
 
 template <class W, class M>
 void DdsPublisher::tryWrite(W& writer, const M& message) {
@@ -66,19 +69,8 @@ void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
       delta.header = {odom.header.stamp_ns, frames_.odom_frame};
       delta.delta = r.map_delta;
       tryWrite(deltas_, delta);
-      if (!map_broken_) {
-        try {
-          map_.apply(r.map_delta);
-        } catch (const std::runtime_error& e) {
-          map_broken_ = true;  // a core bug; snapshots stop rather than lie
-          last_write_error_ = std::string("static map deltas do not chain: ") + e.what();
-        }
-      }
+      map_->add(delta, r.time);
       trajectory_.push_back(run::toStampedPose(r));
-      if (!map_broken_ && r.time - last_snapshot_time_ >= snapshot_period_) {
-        last_snapshot_time_ = r.time;
-        publishSnapshot(delta.header);
-      }
     }
   } else {
     labels.facts.message = out.decode_error.empty() ? "no result from the estimator"
@@ -90,25 +82,20 @@ void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
   tryWrite(labels_, labels);
 }
 
-void DdsPublisher::publishSnapshot(const io::Header& header) {
-  dds::MapSnapshotMessage snap;
-  snap.header = header;
-  snap.snapshot = map_.snapshot();
-  tryWrite(snapshots_, snap);
-}
-
 void DdsPublisher::onStatus(const dds::StatusMessage& status) {
   dds::StatusMessage s = status;
   if (write_failures_ > 0 && s.message.empty())
     s.message = std::to_string(write_failures_) + " writes failed; last: " + last_write_error_;
+  if (const std::string problem = map_->problem(); !problem.empty()) s.message = problem;
   tryWrite(status_, s);
 }
 
-void DdsPublisher::writeStateFiles(const std::string& dir) const {
+void DdsPublisher::writeStateFiles(const std::string& dir) {
+  map_->stop();
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the state folder '" + dir + "': " + ec.message());
-  const MapSnapshot snap = map_.snapshot();
+  const MapSnapshot snap = map_->map();
   std::vector<io::PcdPoint> points(snap.points.size());
   for (size_t i = 0; i < points.size(); ++i)
     points[i] = {snap.points[i].x(), snap.points[i].y(), snap.points[i].z(), 0.f};

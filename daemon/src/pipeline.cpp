@@ -103,8 +103,8 @@ struct Pipeline::Impl {
       ++scans_rejected;
     }
     d.output.decode_ms = msBetween(raw.arrival, Clock::now());
-    // Drop newest: the estimator is behind by a full queue. Undecodable scans are never dropped
-    // (they cost nothing downstream and their labels say why they were not used).
+    // The hand-over to the estimator is full only when the estimator is stuck inside one scan
+    // for several scan periods: drop newest, as there.
     if (!scan_queue.try_enqueue(std::move(d))) {
       ++scans_dropped;
       return;
@@ -119,30 +119,13 @@ struct Pipeline::Impl {
     for (;;) {
       heartbeat_ns[1] = nowNs();
       const bool upstream_done = decode_done;  // read before draining: nothing comes after
-      bool worked = false;
-      io::ImuMessage imu;
-      while (imu_queue.try_dequeue(imu)) {
-        worked = true;
-        lio.addImu(io::toImuSample(imu, config.accel_unit));
-      }
-      DecodedScan d;
-      while (scan_queue.try_dequeue(d)) {
-        worked = true;
-        if (d.scan) {
-          // Scans the IMU does not cover yet wait inside the estimator; without IMU they would
-          // pile up there unseen, so beyond the bound they are dropped like a full queue's.
-          if (lio.queuedScans() >= config.imu_wait_scans) {
-            ++scans_dropped;
-            ++scans_dropped_waiting_for_imu;
-            continue;
-          }
-          lio.addScan(std::move(*d.scan));
-        }
-        in_flight.push_back(std::move(d.output));
-      }
+      bool worked = takeInputs(lio, in_flight);
+      // One scan at a time, taking new input in between: arrivals move into the estimator as
+      // they come, so the drop decision sees the whole backlog.
       while (lio.ready()) {
         worked = true;
         attach(in_flight, lio.processNext());
+        takeInputs(lio, in_flight);
       }
       emitUndecodedFront(in_flight);
       if (upstream_done && !accepting && imu_queue.size_approx() == 0 &&
@@ -157,6 +140,31 @@ struct Pipeline::Impl {
     }
     estimate_done = true;
     publish_wake.signal();
+  }
+
+  // Moves the queued IMU samples and scans into the estimator; true when there were any.
+  bool takeInputs(Lio& lio, std::deque<ScanOutput>& in_flight) {
+    bool any = false;
+    io::ImuMessage imu;
+    while (imu_queue.try_dequeue(imu)) {
+      any = true;
+      lio.addImu(io::toImuSample(imu, config.accel_unit));
+    }
+    DecodedScan d;
+    while (scan_queue.try_dequeue(d)) {
+      any = true;
+      if (d.scan) {
+        // Drop newest: the estimator already holds all it may (scans waiting for the IMU that
+        // covers them, or for their turn). Undecodable scans cost nothing and are never dropped.
+        if (lio.queuedScans() >= config.held_scans) {
+          ++scans_dropped;
+          continue;
+        }
+        lio.addScan(std::move(*d.scan));
+      }
+      in_flight.push_back(std::move(d.output));
+    }
+    return any;
   }
 
   void attach(std::deque<ScanOutput>& in_flight, ScanResult result) {
@@ -246,9 +254,9 @@ struct Pipeline::Impl {
                             .count();
     s.state = forced_state ? forced_state : dds::toString(state);
     s.message = last_message;
-    if (const uint64_t waited = scans_dropped_waiting_for_imu; waited > 0)
-      s.message += (s.message.empty() ? "" : "; ") + std::to_string(waited) +
-                   " scans dropped waiting for IMU data";
+    if (const uint64_t dropped = scans_dropped; dropped > 0)
+      s.message += (s.message.empty() ? "" : "; ") + std::to_string(dropped) +
+                   " scans dropped: the estimator is behind or the IMU missing";
     s.uptime_s = msBetween(started, now) * 1e-3;
     const uint64_t imu = imu_received, scans = scans_received;
     s.imu_rate_hz = static_cast<double>(imu - period_imu_mark) / period;
@@ -310,7 +318,6 @@ struct Pipeline::Impl {
   // Input side: written by the callbacks and the decoder, read by the status report.
   std::atomic<uint64_t> imu_received{0}, imu_rejected{0}, imu_overflows{0};
   std::atomic<uint64_t> scans_received{0}, scans_dropped{0}, scans_rejected{0};
-  std::atomic<uint64_t> scans_dropped_waiting_for_imu{0};
   std::atomic<uint64_t> scans_published{0};
   uint64_t next_index = 0;                 // cloud callback only
   int64_t last_imu_stamp_ns = INT64_MIN;   // IMU callback only

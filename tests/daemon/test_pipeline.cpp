@@ -73,7 +73,7 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
   const Recording rec = recording("order");
   daemon::PipelineConfig config = pipelineConfig();
   // Nothing dropped: this case is about order (the clouds may run far ahead of the IMU here).
-  config.cloud_queue = config.scan_queue = config.imu_wait_scans = 1024;
+  config.cloud_queue = config.scan_queue = config.held_scans = 1024;
   // Serial reference: the estimator fed in bag order on this thread.
   std::vector<ScanResult> serial;
   {
@@ -146,6 +146,7 @@ TEST_CASE("an estimator that falls behind drops whole scans, counted, and stays 
   daemon::PipelineConfig config = pipelineConfig();
   config.cloud_queue = 1;
   config.scan_queue = 1;
+  config.held_scans = 1;
   CollectingSink sink;
   daemon::Pipeline::Counters c;
   {
@@ -202,7 +203,7 @@ TEST_CASE("without IMU, scans wait in the estimator up to a bound and the rest a
   const Recording rec = recording("no_imu");
   daemon::PipelineConfig config = pipelineConfig();
   config.cloud_queue = config.scan_queue = 1024;
-  config.imu_wait_scans = 5;
+  config.held_scans = 5;
   CollectingSink sink;
   daemon::Pipeline::Counters c;
   {
@@ -218,5 +219,5 @@ TEST_CASE("without IMU, scans wait in the estimator up to a bound and the rest a
     REQUIRE(out.result.has_value());  // returned at the end, without a pose
     CHECK_FALSE(out.result->has_pose);
   }
-  CHECK(sink.statuses.back().message.find("waiting for IMU") != std::string::npos);
+  CHECK(sink.statuses.back().message.find("scans dropped") != std::string::npos);
 }

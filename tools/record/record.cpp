@@ -192,6 +192,10 @@ class Recorder {
                        {"p99", counts_.latency_p99_ms},
                        {"max", counts_.latency_max_ms}};
     j["odometry_max_gap_s"] = counts_.odometry_max_gap_s;
+    nlohmann::ordered_json series = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < latencies_.size(); ++i)
+      series.push_back({pose_times_[i], latencies_[i]});
+    j["latency_per_scan"] = {{"columns", {"pose_time_s", "latency_ms"}}, {"rows", series}};
     const dds::StatusMessage& s = last_status_;
     nlohmann::ordered_json status = {{"messages", status_messages_},
                                      {"state", s.state},

@@ -27,11 +27,11 @@ struct DdsConfig {
 };
 
 struct QueueConfig {
-  int imu = 8192;     // IMU samples
-  int clouds = 4;     // raw clouds waiting for the decoder
-  int scans = 2;      // decoded scans waiting for the estimator (scans beyond are dropped)
-  int outputs = 64;   // results waiting for the publisher
-  int imu_wait = 20;  // scans waiting in the estimator for IMU data (beyond: dropped)
+  int imu = 8192;       // IMU samples
+  int clouds = 4;       // raw clouds waiting for the decoder
+  int scans = 4;        // decoded scans handed to the estimator
+  int outputs = 64;     // results waiting for the publisher
+  int held_scans = 20;  // scans the estimator holds (waiting): beyond, dropped
 };
 
 struct DaemonConfig {

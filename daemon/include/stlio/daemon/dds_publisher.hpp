@@ -1,9 +1,10 @@
 #pragma once
 // The pipeline's sink on DDS: per scan, odometry (when there is a pose), then the map delta, then
 // the labels (last, so that a subscriber holding the labels of a scan already has the rest);
-// every `snapshot_period` a full static-map snapshot, and status as the pipeline reports it.
-// It keeps the map rebuilt from its own deltas (what every subscriber holds) and the
-// trajectory, from which the state files are written at shutdown.
+// every `snapshot_period` a full static-map snapshot (built on a thread of its own, from the map
+// rebuilt from the deltas: what every subscriber holds), and status as the pipeline reports it.
+// It keeps the trajectory; the state files are written from it and the map at shutdown.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,34 +15,33 @@
 
 namespace stlio::daemon {
 
+class MapSnapshots;
+
 class DdsPublisher : public ScanSink {
  public:
   DdsPublisher(const dds::Participant& participant, const DaemonConfig& config);
+  ~DdsPublisher() override;
 
   void onScan(const ScanOutput& output, SteadyTime now) override;
   void onStatus(const dds::StatusMessage& status) override;
 
   // After the pipeline stopped: the state folder's files, each written to a temporary name and
   // renamed, so a reader never sees half a file. Throws std::runtime_error naming the file.
-  void writeStateFiles(const std::string& dir) const;
+  void writeStateFiles(const std::string& dir);
   uint64_t writeFailures() const { return write_failures_; }
   const std::string& lastWriteError() const { return last_write_error_; }
 
  private:
-  void publishSnapshot(const io::Header& header);
   template <class W, class M>
   void tryWrite(W& writer, const M& message);
 
   run::OutputConfig frames_;
-  double snapshot_period_;
   dds::Writer<io::OdometryMessage> odometry_;
   dds::Writer<dds::ScanLabelsMessage> labels_;
   dds::Writer<dds::MapDeltaMessage> deltas_;
   dds::Writer<dds::MapSnapshotMessage> snapshots_;
   dds::Writer<dds::StatusMessage> status_;
-  StaticMapReplica map_;
-  bool map_broken_ = false;
-  double last_snapshot_time_ = -1e300;  // pose time of the last snapshot
+  std::unique_ptr<MapSnapshots> map_;  // the map from the deltas, and its snapshots
   std::vector<io::StampedPose> trajectory_;
   uint64_t write_failures_ = 0;
   std::string last_write_error_;

@@ -8,9 +8,10 @@
 //
 // IMU is never dropped: its queue holds many seconds and the estimator takes it before anything
 // else. When the estimator falls behind, whole scans are dropped by one policy, "drop newest":
-// a decoded scan that finds the estimator's queue full is dropped and counted (the scan_index of
-// the labels shows the gap). Every accepted scan gets exactly one output, in input order:
-// undecodable ones too (all FILTERED, with the reason). stop() drains every queue.
+// a scan that arrives while the estimator already holds `held_scans` (waiting for the IMU that
+// covers them, or for their turn) is dropped and counted (the scan_index of the labels shows the
+// gap). Every accepted scan gets exactly one output, in input order: undecodable ones too (all
+// FILTERED, with the reason). stop() drains every queue.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -31,11 +32,13 @@ struct PipelineConfig {
   LioConfig lio;
   io::CloudDecodeOptions decode;
   AccelUnit accel_unit = AccelUnit::kMetersPerSecondSquared;
-  size_t imu_queue = 8192;     // IMU samples (40 s at 200 Hz): never expected to fill
-  size_t cloud_queue = 4;      // raw clouds waiting for the decoder
-  size_t scan_queue = 2;       // decoded scans waiting for the estimator: the drop point
-  size_t output_queue = 64;    // results waiting for the publisher
-  size_t imu_wait_scans = 20;  // scans waiting in the estimator for IMU (2 s at 10 Hz)
+  size_t imu_queue = 8192;   // IMU samples (40 s at 200 Hz): never expected to fill
+  size_t cloud_queue = 4;    // raw clouds waiting for the decoder
+  size_t scan_queue = 4;     // decoded scans handed to the estimator
+  size_t output_queue = 64;  // results waiting for the publisher
+  // Scans the estimator may hold: the drop point. 20 (2 s at 10 Hz) covers the start, when the
+  // scans of the IMU initialisation window wait for it and are then processed back to back.
+  size_t held_scans = 20;
   double status_period = 1.0;  // s between status reports
 };
 

@@ -1,0 +1,62 @@
+#include "map_snapshots.hpp"
+
+#include "stlio/dds/dds_error.hpp"
+
+namespace stlio::daemon {
+
+MapSnapshots::MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period)
+    : writer_(writer), period_(period), thread_([this] { loop(); }) {}
+
+MapSnapshots::~MapSnapshots() { stop(); }
+
+void MapSnapshots::add(const dds::MapDeltaMessage& delta, double pose_time) {
+  Item item{delta, pose_time};
+  while (!queue_.try_enqueue(std::move(item))) std::this_thread::yield();
+}
+
+void MapSnapshots::loop() {
+  Item item;
+  for (;;) {
+    if (queue_.wait_dequeue_timed(item, 100000)) {
+      apply(item);
+    } else if (stopping_) {
+      break;
+    }
+  }
+  while (queue_.try_dequeue(item)) apply(item);
+}
+
+void MapSnapshots::apply(Item& item) {
+  if (broken_.load(std::memory_order_relaxed)) return;
+  try {
+    replica_.apply(item.delta.delta);
+  } catch (const std::runtime_error& e) {
+    problem_ = std::string("static map deltas do not chain: ") + e.what();
+    broken_.store(true, std::memory_order_release);
+    return;
+  }
+  if (item.pose_time - last_snapshot_time_ < period_) return;
+  last_snapshot_time_ = item.pose_time;
+  dds::MapSnapshotMessage snap;
+  snap.header = item.delta.header;
+  snap.snapshot = replica_.snapshot();
+  try {
+    writer_.write(snap);
+  } catch (const dds::DdsError&) {
+    // A slow late joiner: the next snapshot comes one period later.
+  }
+}
+
+void MapSnapshots::stop() {
+  if (!thread_.joinable()) return;
+  stopping_ = true;
+  thread_.join();
+}
+
+MapSnapshot MapSnapshots::map() const { return replica_.snapshot(); }
+
+std::string MapSnapshots::problem() const {
+  return broken_.load(std::memory_order_acquire) ? problem_ : std::string();
+}
+
+}  // namespace stlio::daemon
