@@ -18,7 +18,7 @@ queues:
   clouds: 4
   scans: 4
   outputs: 64
-  held_scans: 20
+max_lag: 0.5                    # s behind the input before scans are dropped (drop newest)
 status_period: 1.0
 snapshot_period: 5.0
 delta_history: 200

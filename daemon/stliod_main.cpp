@@ -30,7 +30,7 @@ daemon::PipelineConfig pipelineConfig(const daemon::DaemonConfig& c) {
   p.cloud_queue = static_cast<size_t>(c.queues.clouds);
   p.scan_queue = static_cast<size_t>(c.queues.scans);
   p.output_queue = static_cast<size_t>(c.queues.outputs);
-  p.held_scans = static_cast<size_t>(c.queues.held_scans);
+  p.max_lag = c.max_lag;
   p.status_period = c.status_period;
   return p;
 }

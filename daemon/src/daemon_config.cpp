@@ -45,7 +45,6 @@ void readQueues(StrictMap m, QueueConfig& q) {
   q.clouds = m.integer("clouds", q.clouds, 1, 1024);
   q.scans = m.integer("scans", q.scans, 1, 1024);
   q.outputs = m.integer("outputs", q.outputs, 1, 4096);
-  q.held_scans = m.integer("held_scans", q.held_scans, 1, 10000);
   m.finish();
 }
 
@@ -77,6 +76,7 @@ DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& 
   c.sensor = run::loadRunConfig(c.sensor_path);
   readDds(m.child("dds"), c.dds);
   readQueues(m.child("queues"), c.queues);
+  c.max_lag = m.positive("max_lag", c.max_lag);
   c.status_period = m.positive("status_period", c.status_period);
   c.snapshot_period = m.positive("snapshot_period", c.snapshot_period);
   c.delta_history = m.integer("delta_history", c.delta_history, 1, 100000);

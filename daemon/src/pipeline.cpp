@@ -154,9 +154,13 @@ struct Pipeline::Impl {
     while (scan_queue.try_dequeue(d)) {
       any = true;
       if (d.scan) {
-        // Drop newest: the estimator already holds all it may (scans waiting for the IMU that
-        // covers them, or for their turn). Undecodable scans cost nothing and are never dropped.
-        if (lio.queuedScans() >= config.held_scans) {
+        // Drop newest when the estimator lags more than max_lag behind the input (sensor time,
+        // from the oldest scan it holds; plus the IMU initialisation window until the first
+        // pose, when the scans wait for it by design). Undecodable scans are never dropped.
+        const double allowance = config.max_lag + (pose_seen ? 0.0 : config.lio.init.window);
+        if (const ScanOutput* oldest = oldestHeld(in_flight);
+            oldest != nullptr &&
+            (d.output.header.stamp_ns - oldest->header.stamp_ns) * 1e-9 > allowance) {
           ++scans_dropped;
           continue;
         }
@@ -167,7 +171,15 @@ struct Pipeline::Impl {
     return any;
   }
 
+  static const ScanOutput* oldestHeld(const std::deque<ScanOutput>& in_flight) {
+    for (const ScanOutput& o : in_flight) {
+      if (o.decoded) return &o;
+    }
+    return nullptr;
+  }
+
   void attach(std::deque<ScanOutput>& in_flight, ScanResult result) {
+    if (result.has_pose) pose_seen = true;
     emitUndecodedFront(in_flight);
     while (!in_flight.empty() && in_flight.front().header.stamp_ns != result.header_stamp_ns) {
       emit(std::move(in_flight.front()));  // unanswered: published without a result
@@ -313,6 +325,7 @@ struct Pipeline::Impl {
 
   std::atomic<bool> accepting{true}, decode_done{false}, estimate_done{false};
   bool stopped = false;
+  bool pose_seen = false;  // estimator thread only
   std::atomic<double> status_period;
   std::atomic<int64_t> heartbeat_ns[3];
   // Input side: written by the callbacks and the decoder, read by the status report.

@@ -32,7 +32,7 @@ TEST_CASE("the shipped daemon configs load, with the documented defaults") {
   CHECK(c.dds.topics.points == "rt/points");
   CHECK(c.dds.topics.odometry == "rt/stlio/odometry");
   CHECK(c.queues.scans == 4);
-  CHECK(c.queues.held_scans == 20);
+  CHECK(c.max_lag == 0.5);
   CHECK(c.status_period == 1.0);
   CHECK(c.state_dir.empty());
   const daemon::DaemonConfig demo =

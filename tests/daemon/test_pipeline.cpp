@@ -73,7 +73,8 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
   const Recording rec = recording("order");
   daemon::PipelineConfig config = pipelineConfig();
   // Nothing dropped: this case is about order (the clouds may run far ahead of the IMU here).
-  config.cloud_queue = config.scan_queue = config.held_scans = 1024;
+  config.cloud_queue = config.scan_queue = 1024;
+  config.max_lag = 1e9;
   // Serial reference: the estimator fed in bag order on this thread.
   std::vector<ScanResult> serial;
   {
@@ -146,7 +147,6 @@ TEST_CASE("an estimator that falls behind drops whole scans, counted, and stays 
   daemon::PipelineConfig config = pipelineConfig();
   config.cloud_queue = 1;
   config.scan_queue = 1;
-  config.held_scans = 1;
   CollectingSink sink;
   daemon::Pipeline::Counters c;
   {
@@ -199,22 +199,22 @@ TEST_CASE("IMU samples out of order, repeated or not finite are refused and coun
   CHECK(c.imu_rejected == 3);
 }
 
-TEST_CASE("without IMU, scans wait in the estimator up to a bound and the rest are dropped") {
+TEST_CASE("without IMU, scans wait in the estimator up to the lag bound and the rest are dropped") {
   const Recording rec = recording("no_imu");
   daemon::PipelineConfig config = pipelineConfig();
   config.cloud_queue = config.scan_queue = 1024;
-  config.held_scans = 5;
+  config.max_lag = 0.45;  // + the 1 s initialisation window: scans up to 1.45 s after the first
   CollectingSink sink;
   daemon::Pipeline::Counters c;
   {
     daemon::Pipeline pipeline(config, sink);
-    for (size_t i = 0; i < 12; ++i) pipeline.pushCloud(io::PointCloud2Message(rec.clouds[i]));
+    for (size_t i = 0; i < 30; ++i) pipeline.pushCloud(io::PointCloud2Message(rec.clouds[i]));
     pipeline.stop();
     c = pipeline.counters();
   }
-  CHECK(c.scans_received == 12);
-  CHECK(c.scans_dropped == 7);
-  REQUIRE(sink.outputs.size() == 5);
+  CHECK(c.scans_received == 30);
+  CHECK(c.scans_dropped == 15);  // 10 Hz: scans 0-14 are within 1.45 s of scan 0
+  REQUIRE(sink.outputs.size() == 15);
   for (const daemon::ScanOutput& out : sink.outputs) {
     REQUIRE(out.result.has_value());  // returned at the end, without a pose
     CHECK_FALSE(out.result->has_pose);

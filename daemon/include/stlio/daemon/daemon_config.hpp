@@ -27,14 +27,14 @@ struct DdsConfig {
 };
 
 struct QueueConfig {
-  int imu = 8192;       // IMU samples
-  int clouds = 4;       // raw clouds waiting for the decoder
-  int scans = 4;        // decoded scans handed to the estimator
-  int outputs = 64;     // results waiting for the publisher
-  int held_scans = 20;  // scans the estimator holds (waiting): beyond, dropped
+  int imu = 8192;    // IMU samples
+  int clouds = 4;    // raw clouds waiting for the decoder
+  int scans = 4;     // decoded scans handed to the estimator
+  int outputs = 64;  // results waiting for the publisher
 };
 
 struct DaemonConfig {
+  double max_lag = 0.5;     // s the estimator may lag behind the input before scans are dropped
   std::string sensor_path;  // the sensor YAML, resolved against the daemon config's folder
   run::RunConfig sensor;
   DdsConfig dds;

@@ -8,10 +8,10 @@
 //
 // IMU is never dropped: its queue holds many seconds and the estimator takes it before anything
 // else. When the estimator falls behind, whole scans are dropped by one policy, "drop newest":
-// a scan that arrives while the estimator already holds `held_scans` (waiting for the IMU that
-// covers them, or for their turn) is dropped and counted (the scan_index of the labels shows the
-// gap). Every accepted scan gets exactly one output, in input order: undecodable ones too (all
-// FILTERED, with the reason). stop() drains every queue.
+// a scan that arrives while the estimator lags more than `max_lag` seconds of sensor time behind
+// (the oldest scan it holds, waiting for IMU or for its turn) is dropped and counted (the
+// scan_index of the labels shows the gap). Every accepted scan gets exactly one output, in input
+// order: undecodable ones too (all FILTERED, with the reason). stop() drains every queue.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -36,9 +36,10 @@ struct PipelineConfig {
   size_t cloud_queue = 4;    // raw clouds waiting for the decoder
   size_t scan_queue = 4;     // decoded scans handed to the estimator
   size_t output_queue = 64;  // results waiting for the publisher
-  // Scans the estimator may hold: the drop point. 20 (2 s at 10 Hz) covers the start, when the
-  // scans of the IMU initialisation window wait for it and are then processed back to back.
-  size_t held_scans = 20;
+  // The drop point: s (sensor time) the estimator may lag behind the input, from the oldest scan
+  // it holds to the newest arrival. Until the first pose the IMU initialisation window is added:
+  // the scans of that window wait for it, then go through back to back.
+  double max_lag = 0.5;
   double status_period = 1.0;  // s between status reports
 };
 
