@@ -155,15 +155,18 @@ struct Pipeline::Impl {
       any = true;
       if (d.scan) {
         // Drop newest when the estimator lags more than max_lag behind the input (sensor time,
-        // from the oldest scan it holds; plus the IMU initialisation window until the first
-        // pose, when the scans wait for it by design). Undecodable scans are never dropped.
-        const double allowance = config.max_lag + (pose_seen ? 0.0 : config.lio.init.window);
-        if (const ScanOutput* oldest = oldestHeld(in_flight);
-            oldest != nullptr &&
-            (d.output.header.stamp_ns - oldest->header.stamp_ns) * 1e-9 > allowance) {
-          ++scans_dropped;
-          continue;
+        // from the oldest scan it holds). Scans taken before the first pose wait for the IMU
+        // initialisation window by design and then go through back to back: while one of them
+        // is the oldest, the window is allowed on top. Undecodable scans are never dropped.
+        if (const ScanOutput* oldest = oldestHeld(in_flight); oldest != nullptr) {
+          const bool init_backlog = oldest->header.stamp_ns <= last_stamp_before_pose;
+          const double allowance = config.max_lag + (init_backlog ? config.lio.init.window : 0.0);
+          if ((d.output.header.stamp_ns - oldest->header.stamp_ns) * 1e-9 > allowance) {
+            ++scans_dropped;
+            continue;
+          }
         }
+        if (!pose_seen) last_stamp_before_pose = d.output.header.stamp_ns;
         lio.addScan(std::move(*d.scan));
       }
       in_flight.push_back(std::move(d.output));
@@ -325,7 +328,8 @@ struct Pipeline::Impl {
 
   std::atomic<bool> accepting{true}, decode_done{false}, estimate_done{false};
   bool stopped = false;
-  bool pose_seen = false;  // estimator thread only
+  bool pose_seen = false;                      // estimator thread only
+  int64_t last_stamp_before_pose = INT64_MIN;  // estimator thread only
   std::atomic<double> status_period;
   std::atomic<int64_t> heartbeat_ns[3];
   // Input side: written by the callbacks and the decoder, read by the status report.
