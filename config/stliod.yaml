@@ -5,6 +5,7 @@ dds:
   domain: 0                     # ROS_DOMAIN_ID
   input_reliability: best_effort  # what ROS 2 drivers publish; reliable for a lossless replay
   input_depth: 5
+  points_type: pointcloud2       # or livox_ros_driver2, livox_interfaces (Livox CustomMsg)
   topics:
     imu: rt/imu
     points: rt/points

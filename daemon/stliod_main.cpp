@@ -77,11 +77,13 @@ int serve(const std::string& config_path, daemon::DaemonConfig config) {
     const dds::TopicQos qos = inputQos(config.dds);
     dds::Reader<io::ImuMessage> imu(participant, config.dds.topics.imu, qos,
                                     [&](io::ImuMessage&& m) { pipeline.pushImu(std::move(m)); });
-    dds::Reader<io::PointCloud2Message> points(
-        participant, config.dds.topics.points, qos,
-        [&](io::PointCloud2Message&& m) { pipeline.pushCloud(std::move(m)); });
+    dds::PointsReader points(
+        participant, config.dds.topics.points, qos, config.dds.points_type,
+        [&](io::PointCloud2Message&& m) { pipeline.pushCloud(std::move(m)); },
+        [&](io::LivoxCustomMessage&& m) { pipeline.pushLivox(std::move(m)); });
     log("ready: domain " + std::to_string(config.dds.domain) + ", IMU on " + config.dds.topics.imu +
-        ", points on " + config.dds.topics.points + ", sensor " + config.sensor_path);
+        ", points on " + config.dds.topics.points + " (" + dds::toString(config.dds.points_type) +
+        "), sensor " + config.sensor_path);
     sd_notify(0, "READY=1\nSTATUS=waiting for data");
 
     uint64_t watchdog_usec = 0;

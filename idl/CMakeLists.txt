@@ -4,7 +4,7 @@ find_package(CycloneDDS REQUIRED)
 
 idlc_generate(TARGET stlio_idl_generated
   FILES ros2/builtin_interfaces.idl ros2/std_msgs.idl ros2/geometry_msgs.idl ros2/sensor_msgs.idl
-        ros2/nav_msgs.idl stlio_msgs.idl
+        ros2/nav_msgs.idl ros2/livox_ros_driver2.idl ros2/livox_interfaces.idl stlio_msgs.idl
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/ros2
   DEFAULT_EXTENSIBILITY final)
 

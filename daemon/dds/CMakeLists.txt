@@ -5,8 +5,10 @@ add_library(stlio_dds STATIC
   src/topic_qos.cpp
   src/wire_ros.cpp
   src/wire_stlio.cpp
+  src/wire_livox.cpp
   src/endpoint.cpp
   src/scan_facts.cpp
+  src/points_endpoints.cpp
 )
 target_include_directories(stlio_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

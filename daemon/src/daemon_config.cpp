@@ -27,6 +27,12 @@ void readDds(StrictMap m, DdsConfig& d) {
                       "' is not best_effort or reliable");
   d.input_reliable = reliability == "reliable";
   d.input_depth = m.integer("input_depth", d.input_depth, 1, 10000);
+  const std::string points_type = m.text("points_type", dds::toString(d.points_type));
+  try {
+    d.points_type = dds::parsePointsType(points_type);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(m.where("points_type") + ": " + e.what());
+  }
   StrictMap t = m.child("topics");
   Topics& n = d.topics;
   n.imu = topic(t, "imu", n.imu);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <thread>
+#include <variant>
 
 #include "latency_window.hpp"
 #include "stlio/dds/scan_facts.hpp"
@@ -28,9 +29,12 @@ int64_t nowNs() {
 }
 
 struct RawCloud {
-  io::PointCloud2Message message;
+  std::variant<io::PointCloud2Message, io::LivoxCustomMessage> message;
   SteadyTime arrival;
   uint64_t index = 0;
+  const io::Header& header() const {
+    return std::visit([](const auto& m) -> const io::Header& { return m.header; }, message);
+  }
 };
 
 struct DecodedScan {
@@ -43,6 +47,10 @@ struct DecodedScan {
 uint32_t inputPointCount(const io::PointCloud2Message& m) {
   const uint64_t count = uint64_t{m.width} * m.height;
   return count <= m.data.size() ? static_cast<uint32_t>(count) : 0u;
+}
+
+uint32_t inputPointCount(const io::LivoxCustomMessage& m) {
+  return static_cast<uint32_t>(m.points.size());
 }
 
 bool finite(const io::ImuMessage& m) {
@@ -84,19 +92,24 @@ struct Pipeline::Impl {
 
   void decodeOne(RawCloud raw) {
     DecodedScan d;
-    d.output.header = raw.message.header;
+    const int64_t stamp_ns = raw.header().stamp_ns;
+    d.output.header = raw.header();
     d.output.scan_index = raw.index;
-    d.output.input_points = inputPointCount(raw.message);
+    d.output.input_points =
+        std::visit([](const auto& m) { return inputPointCount(m); }, raw.message);
     d.output.arrival = raw.arrival;
     try {
       // A stamp that does not advance (a restarted recording, a duplicate) would send the
       // estimator back in time: refused like an undecodable cloud.
-      if (raw.message.header.stamp_ns <= last_scan_stamp_ns)
-        throw io::DecodeError("stamp " + std::to_string(raw.message.header.stamp_ns) +
+      if (stamp_ns <= last_scan_stamp_ns)
+        throw io::DecodeError("stamp " + std::to_string(stamp_ns) +
                               " ns is not after the previous scan's " +
                               std::to_string(last_scan_stamp_ns) + " ns");
-      d.scan = io::decodePointCloud2(raw.message, config.decode);
-      last_scan_stamp_ns = raw.message.header.stamp_ns;
+      if (const auto* cloud = std::get_if<io::PointCloud2Message>(&raw.message))
+        d.scan = io::decodePointCloud2(*cloud, config.decode);
+      else
+        d.scan = io::decodeLivoxCustom(std::get<io::LivoxCustomMessage>(raw.message));
+      last_scan_stamp_ns = stamp_ns;
     } catch (const io::DecodeError& e) {
       d.output.decoded = false;
       d.output.decode_error = e.what();
@@ -306,6 +319,8 @@ struct Pipeline::Impl {
     sink.onStatus(s);
   }
 
+  void pushRaw(RawCloud&& raw);  // the cloud callback's thread
+
   void stop() {
     if (stopped) return;
     stopped = true;
@@ -375,15 +390,24 @@ void Pipeline::pushImu(io::ImuMessage&& imu) {
   p.estimate_wake.signal();
 }
 
-void Pipeline::pushCloud(io::PointCloud2Message&& cloud) {
-  Impl& p = *impl_;
-  if (!p.accepting) return;
-  ++p.scans_received;
-  if (!p.cloud_queue.try_enqueue(RawCloud{std::move(cloud), Clock::now(), p.next_index++})) {
-    ++p.scans_dropped;  // the decoder itself is behind: same policy, drop newest
+void Pipeline::Impl::pushRaw(RawCloud&& raw) {
+  if (!accepting) return;
+  ++scans_received;
+  raw.arrival = Clock::now();
+  raw.index = next_index++;
+  if (!cloud_queue.try_enqueue(std::move(raw))) {
+    ++scans_dropped;  // the decoder itself is behind: same policy, drop newest
     return;
   }
-  p.decode_wake.signal();
+  decode_wake.signal();
+}
+
+void Pipeline::pushCloud(io::PointCloud2Message&& cloud) {
+  impl_->pushRaw(RawCloud{std::move(cloud), {}, 0});
+}
+
+void Pipeline::pushLivox(io::LivoxCustomMessage&& cloud) {
+  impl_->pushRaw(RawCloud{std::move(cloud), {}, 0});
 }
 
 void Pipeline::stop() { impl_->stop(); }

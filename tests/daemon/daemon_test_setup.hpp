@@ -16,14 +16,16 @@ inline std::string caseDir(const std::string& name) {
 }
 
 // A daemon config for `domain` that reads `sensor` reliably (no loss on a flow-controlled replay)
-// and writes its state files to DIR/state. `extra` lines are appended as they are.
+// and writes its state files to DIR/state. `extra` lines are appended at the top level,
+// `dds_extra` lines inside `dds:`.
 inline std::string writeDaemonConfig(const std::string& dir, const std::string& sensor, int domain,
-                                     const std::string& extra = "") {
+                                     const std::string& extra = "",
+                                     const std::string& dds_extra = "") {
   const std::string path = dir + "/stliod.yaml";
   std::ofstream out(path);
   out << "sensor: " << sensor << "\n"
       << "dds:\n  domain: " << domain << "\n  input_reliability: reliable\n  input_depth: 1000\n"
-      << "state_dir: " << dir << "/state\n"
+      << dds_extra << "state_dir: " << dir << "/state\n"
       << extra;
   return path;
 }

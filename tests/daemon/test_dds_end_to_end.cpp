@@ -38,19 +38,20 @@ std::vector<Eigen::Vector3f> pcdPoints(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and map") {
-  const int domain = 61;
-  const std::string dir = caseDir("same_as_run");
-  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
-  const std::string sensor = run::test::sensorConfig("vlp16");
+// stlio-run on `bag`, then the same bag through replay -> stliod -> record, and every output
+// compared: the same estimator on the same inputs gives identical bytes, whatever the DDS timing.
+static void checkDaemonEqualsRun(const std::string& dir, const std::string& bag,
+                                 const std::string& sensor, int domain,
+                                 const std::string& points_type) {
   const auto offline = runProgram(
       {STLIO_RUN_PROGRAM, bag, "--config", sensor, "--out", dir + "/run", "--quiet"}, dir);
   REQUIRE(offline.exit_code == 0);
 
-  const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain);
+  const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain, "",
+                                                            "  points_type: " + points_type + "\n");
   BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
   BackgroundProcess recorder({STLIO_RECORD_PROGRAM, "--out", dir + "/rec", "--config", sensor,
-                              "--domain", std::to_string(domain)},
+                              "--domain", std::to_string(domain), "--points-type", points_type},
                              dir + "/record.log");
   const auto replay = runProgram(replayArgs(bag, domain), dir);
   INFO(replay.err);
@@ -61,9 +62,8 @@ TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and m
   CHECK(recorder.wait() == 0);
   INFO(recorder.log());
 
-  // Same estimator, same inputs: identical bytes, whatever the DDS timing was.
   const std::string run_tum = run::test::slurp(dir + "/run/trajectory.tum");
-  CHECK(run::test::lines(dir + "/run/trajectory.tum").size() > 50);
+  CHECK(run::test::lines(dir + "/run/trajectory.tum").size() > 40);
   CHECK(run::test::slurp(dir + "/rec/trajectory.tum") == run_tum);
   CHECK(run::test::slurp(dir + "/state/trajectory.tum") == run_tum);
   const auto run_labels = run::test::readLabelClouds(dir + "/run/outputs.bag");
@@ -77,6 +77,20 @@ TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and m
   CHECK(pcdPoints(dir + "/rec/static_map.pcd") == pcdPoints(dir + "/run/static_map.pcd"));
   CHECK(pcdPoints(dir + "/state/static_map.pcd") == pcdPoints(dir + "/run/static_map.pcd"));
   CHECK(daemon.log().find("0 dropped, 0 rejected") != std::string::npos);
+}
+
+TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and map") {
+  const std::string dir = caseDir("same_as_run");
+  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
+  checkDaemonEqualsRun(dir, bag, run::test::sensorConfig("vlp16"), 61, "pointcloud2");
+}
+
+TEST_CASE(
+    "Livox CustomMsg over DDS (livox_interfaces, as an Avia's ROS 2 driver) gives stlio-run's "
+    "outputs") {
+  const std::string dir = caseDir("same_as_run_livox");
+  const std::string bag = run::test::simulate(dir, "avia", 6.0);  // livox_ros_driver/CustomMsg
+  checkDaemonEqualsRun(dir, bag, run::test::sensorConfig("avia"), 67, "livox_interfaces");
 }
 
 TEST_CASE("a late subscriber rebuilds the map from a snapshot and the deltas after it") {

@@ -207,3 +207,33 @@ TEST_CASE("a listener reader hands every sample to its callback in order") {
 TEST_CASE("a bad domain id is a clear error") {
   CHECK_THROWS_WITH(dds::Participant(100000), Catch::Contains("cannot join DDS domain 100000"));
 }
+
+TEST_CASE("Livox CustomMsg round trip under both ROS 2 names") {
+  io::LivoxCustomMessage m;
+  m.header = header(1600000000500000000, "livox_frame");
+  m.timebase = 1600000000400000000ull;
+  m.point_num = 2;
+  m.lidar_id = 3;
+  m.rsvd = {7, 8, 9};
+  m.points = {{100, 1.f, 2.f, 3.f, 40, 0x10, 2}, {200, -1.f, -2.f, -3.f, 41, 0x20, 3}};
+  auto check = [&](const io::LivoxCustomMessage& got) {
+    CHECK(got.header.stamp_ns == m.header.stamp_ns);
+    CHECK(got.header.frame_id == "livox_frame");
+    CHECK(got.timebase == m.timebase);
+    CHECK(got.point_num == 2);
+    CHECK(got.lidar_id == 3);
+    CHECK(got.rsvd == m.rsvd);
+    REQUIRE(got.points.size() == 2);
+    CHECK(got.points[1].offset_time == 200);
+    CHECK(got.points[1].z == -3.f);
+    CHECK(got.points[1].reflectivity == 41);
+    CHECK(got.points[1].tag == 0x20);
+    CHECK(got.points[1].line == 3);
+  };
+  dds::LivoxDriver2Message a;
+  static_cast<io::LivoxCustomMessage&>(a) = m;
+  check(roundTrip(18, a, dds::sensorDataQos()));
+  dds::LivoxInterfacesMessage b;
+  static_cast<io::LivoxCustomMessage&>(b) = m;
+  check(roundTrip(19, b));
+}

@@ -11,6 +11,7 @@
 
 #include "map_follower.hpp"
 #include "stlio/dds/endpoint.hpp"
+#include "stlio/dds/points_endpoints.hpp"
 #include "stlio/dds/scan_facts.hpp"
 #include "stlio/run/label_cloud.hpp"
 #include "stlio/run/odometry_output.hpp"
@@ -40,7 +41,8 @@ class Recorder {
       : options_(o),
         participant_(o.domain),
         // RELIABLE with a deep history: a recorder must not lose the clouds it labels.
-        points_(participant_, o.points_topic, dds::reliableQos(200)),
+        points_(participant_, o.points_topic, dds::reliableQos(200),
+                dds::parsePointsType(o.points_type)),
         labels_(participant_, o.labels_topic, dds::reliableQos(100)),
         odometry_(participant_, o.odometry_topic, dds::reliableQos(100)),
         deltas_(participant_, o.map_delta_topic, dds::latchedQos(1000)),
@@ -93,7 +95,11 @@ class Recorder {
  private:
   bool poll(run::ScanOutputs& outputs, bool& stopping) {
     bool got = false;
-    for (io::PointCloud2Message& m : points_.take()) {
+    for (io::PointCloud2Message& m : points_.takeClouds()) {
+      got = true;
+      inputs_[m.header.stamp_ns] = run::labelCloudFrom(m);
+    }
+    for (io::LivoxCustomMessage& m : points_.takeLivox()) {
       got = true;
       inputs_[m.header.stamp_ns] = run::labelCloudFrom(m);
     }
@@ -215,7 +221,7 @@ class Recorder {
 
   const RecordOptions& options_;
   dds::Participant participant_;
-  dds::Reader<io::PointCloud2Message> points_;
+  dds::PointsReader points_;
   dds::Reader<dds::ScanLabelsMessage> labels_;
   dds::Reader<io::OdometryMessage> odometry_;
   dds::Reader<dds::MapDeltaMessage> deltas_;

@@ -15,6 +15,7 @@ struct RecordOptions {
   std::string config_path;  // sensor YAML: frame ids and the config in summary.json (optional)
   uint32_t domain = 0;
   std::string points_topic = "rt/points";
+  std::string points_type = "pointcloud2";  // or livox_ros_driver2, livox_interfaces
   std::string labels_topic = "rt/stlio/labels";
   std::string odometry_topic = "rt/stlio/odometry";
   std::string map_delta_topic = "rt/stlio/map_delta";

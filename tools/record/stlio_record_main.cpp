@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
   app.add_option("--points-topic", o.points_topic, "input clouds")->capture_default_str();
+  app.add_option("--points-type", o.points_type,
+                 "the input clouds' type: pointcloud2, livox_ros_driver2, livox_interfaces")
+      ->capture_default_str();
   app.add_option("--labels-topic", o.labels_topic)->capture_default_str();
   app.add_option("--odometry-topic", o.odometry_topic)->capture_default_str();
   app.add_option("--map-delta-topic", o.map_delta_topic)->capture_default_str();

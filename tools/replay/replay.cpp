@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "stlio/dds/endpoint.hpp"
+#include "stlio/dds/points_endpoints.hpp"
 #include "stlio/dds/stlio_messages.hpp"
 #include "stlio/io/bag.hpp"
 #include "stlio/run/progress_bar.hpp"
@@ -24,11 +25,11 @@ struct TimedImu {
 
 class Replayer {
  public:
-  explicit Replayer(const ReplayOptions& o)
+  Replayer(const ReplayOptions& o, dds::PointsType points_type)
       : options_(o),
         participant_(o.domain),
         imu_(participant_, o.imu_out, qos(o)),
-        points_(participant_, o.points_out, qos(o)),
+        points_(participant_, o.points_out, qos(o), points_type),
         labels_(participant_, o.labels_topic, dds::reliableQos(100),
                 [this](dds::ScanLabelsMessage&&) { ++acknowledged_; }) {}
 
@@ -39,6 +40,11 @@ class Replayer {
     run::ProgressBar progress(options_.progress ? stderr : nullptr, topics.points_messages);
     io::BagHandlers h;
     h.cloud = [&](const std::string&, int64_t receive_ns, const io::PointCloud2Message& m) {
+      if (!inWindow(receive_ns)) return;
+      onCloud(receive_ns, m);
+      progress.update(++clouds_seen_, counts_.clouds);
+    };
+    h.livox = [&](const std::string&, int64_t receive_ns, const io::LivoxCustomMessage& m) {
       if (!inWindow(receive_ns)) return;
       onCloud(receive_ns, m);
       progress.update(++clouds_seen_, counts_.clouds);
@@ -115,7 +121,8 @@ class Replayer {
     }
   }
 
-  void onCloud(int64_t receive_ns, const io::PointCloud2Message& m) {
+  template <class Cloud>
+  void onCloud(int64_t receive_ns, const Cloud& m) {
     if (options_.rate > 0) {
       publishImuUntil(receive_ns);
       paceTo(receive_ns);
@@ -161,7 +168,7 @@ class Replayer {
   const ReplayOptions& options_;
   dds::Participant participant_;
   dds::Writer<io::ImuMessage> imu_;
-  dds::Writer<io::PointCloud2Message> points_;
+  dds::PointsWriter points_;
   std::atomic<uint64_t> acknowledged_{0};
   dds::Reader<dds::ScanLabelsMessage> labels_;
   std::deque<TimedImu> imu_queue_;
@@ -177,10 +184,21 @@ ReplayCounts replayBag(const ReplayOptions& options) {
   const io::BagReader bag(options.bag);
   const run::SelectedTopics topics =
       run::selectTopics(bag.topics(), options.imu_topic, options.points_topic);
-  if (topics.points_kind != run::CloudKind::kPointCloud2)
-    throw std::runtime_error("the points topic " + topics.points + " is " + topics.points_datatype +
-                             ": stlio-replay publishes sensor_msgs/PointCloud2 only so far");
-  Replayer replayer(options);
+  dds::PointsType type = dds::PointsType::kPointCloud2;
+  if (topics.points_kind == run::CloudKind::kLivoxCustom) {
+    // ROS 2 names the CustomMsg by driver: livox_ros_driver2 keeps its name, the ROS 1
+    // livox_ros_driver's sensors (Avia...) have livox_ros2_driver, whose type is livox_interfaces.
+    type = !options.livox_type.empty() ? dds::parsePointsType(options.livox_type)
+           : topics.points_datatype.rfind("livox_ros_driver2/", 0) == 0
+               ? dds::PointsType::kLivoxDriver2
+               : dds::PointsType::kLivoxInterfaces;
+    if (type == dds::PointsType::kPointCloud2)
+      throw std::runtime_error("--livox-type must name a Livox type for " + topics.points);
+  }
+  if (options.log)
+    *options.log << "stlio-replay: " << topics.points << " (" << topics.points_datatype << ") -> "
+                 << options.points_out << " as " << dds::toString(type) << '\n';
+  Replayer replayer(options, type);
   return replayer.run(bag, topics);
 }
 

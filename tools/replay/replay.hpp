@@ -18,6 +18,7 @@ struct ReplayOptions {
   std::string imu_topic, points_topic;  // bag topics; empty: the only one of each kind
   std::string imu_out = "rt/imu", points_out = "rt/points";
   std::string labels_topic = "rt/stlio/labels";  // the acknowledgements in flow control
+  std::string livox_type;  // Livox CustomMsg: livox_ros_driver2 / livox_interfaces; empty: auto
   uint32_t domain = 0;
   bool reliable = true;              // RELIABLE writers (BEST_EFFORT readers match them too)
   double rate = 1.0;                 // x real time; 0: flow-controlled

@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate", o.rate, "x real time; 0: as fast as the daemon keeps up")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--livox-type", o.livox_type,
+                 "DDS type of a Livox CustomMsg topic: livox_ros_driver2 or livox_interfaces "
+                 "(default: livox_ros_driver2 for livox_ros_driver2 bags, else livox_interfaces)");
   bool fast = false;
   app.add_flag("--fast", fast, "flow-controlled: same as --rate 0");
   app.add_option("--window", o.window, "flow control: scans in flight")

@@ -187,6 +187,8 @@ uint64_t Reader<Message>::samplesLost() const {
 STLIO_ENDPOINTS(io::ImuMessage)
 STLIO_ENDPOINTS(io::PointCloud2Message)
 STLIO_ENDPOINTS(io::OdometryMessage)
+STLIO_ENDPOINTS(LivoxDriver2Message)
+STLIO_ENDPOINTS(LivoxInterfacesMessage)
 STLIO_ENDPOINTS(ScanLabelsMessage)
 STLIO_ENDPOINTS(MapDeltaMessage)
 STLIO_ENDPOINTS(MapSnapshotMessage)

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "livox_interfaces.h"
+#include "livox_ros_driver2.h"
 #include "nav_msgs.h"
 #include "sensor_msgs.h"
 #include "stlio/dds/stlio_messages.hpp"
@@ -29,6 +31,8 @@ struct Wire;
 STLIO_WIRE(io::ImuMessage, sensor_msgs_msg_dds__Imu_);
 STLIO_WIRE(io::PointCloud2Message, sensor_msgs_msg_dds__PointCloud2_);
 STLIO_WIRE(io::OdometryMessage, nav_msgs_msg_dds__Odometry_);
+STLIO_WIRE(LivoxDriver2Message, livox_ros_driver2_msg_dds__CustomMsg_);
+STLIO_WIRE(LivoxInterfacesMessage, livox_interfaces_msg_dds__CustomMsg_);
 STLIO_WIRE(ScanLabelsMessage, stlio_msgs_msg_dds__ScanLabels_);
 STLIO_WIRE(MapDeltaMessage, stlio_msgs_msg_dds__MapDelta_);
 STLIO_WIRE(MapSnapshotMessage, stlio_msgs_msg_dds__MapSnapshot_);

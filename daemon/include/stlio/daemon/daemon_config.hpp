@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "stlio/dds/points_endpoints.hpp"
 #include "stlio/run/run_config.hpp"
 
 namespace stlio::daemon {
@@ -23,6 +24,7 @@ struct DdsConfig {
   uint32_t domain = 0;          // ROS_DOMAIN_ID
   bool input_reliable = false;  // false: BEST_EFFORT, what ROS drivers publish (matches both)
   int input_depth = 5;          // KEEP_LAST depth of the input readers' histories
+  dds::PointsType points_type = dds::PointsType::kPointCloud2;  // the points topic's type
   Topics topics;
 };
 

@@ -70,9 +70,11 @@ class Pipeline {
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
 
-  // Each called from one thread only (the reader's callback), never blocking.
+  // Each called from one thread only (the reader's callback), never blocking; the clouds come
+  // either as PointCloud2 or as Livox CustomMsg, not both.
   void pushImu(io::ImuMessage&& imu);
   void pushCloud(io::PointCloud2Message&& cloud);
+  void pushLivox(io::LivoxCustomMessage&& cloud);
 
   // Stops taking input, processes and publishes everything accepted, joins the threads.
   void stop();

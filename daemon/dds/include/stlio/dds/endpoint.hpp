@@ -2,7 +2,7 @@
 // Typed DDS readers and writers over the plain message structs (stlio/io/messages.hpp,
 // stlio/dds/stlio_messages.hpp). The generated C types stay in this library's .cpp files:
 // Message is one of io::ImuMessage, io::PointCloud2Message, io::OdometryMessage,
-// ScanLabelsMessage, MapDeltaMessage, MapSnapshotMessage, StatusMessage.
+// LivoxDriver2Message, LivoxInterfacesMessage, ScanLabelsMessage, MapDeltaMessage, MapSnapshotMessage, StatusMessage.
 #include <cstddef>
 #include <cstdint>
 #include <functional>

@@ -24,6 +24,12 @@ struct ScanFacts {
   std::string message;
 };
 
+// The Livox CustomMsg under its two ROS 2 names (one layout): the type decides which DDS type a
+// topic carries. livox_ros_driver2 (Mid-360, HAP) and livox_ros2_driver's livox_interfaces
+// (Avia, Horizon, Mid-40).
+struct LivoxDriver2Message : io::LivoxCustomMessage {};
+struct LivoxInterfacesMessage : io::LivoxCustomMessage {};
+
 enum class TrackingState : uint8_t { kInitialising = 0, kTracking = 1, kDegraded = 2, kLost = 3 };
 
 struct ScanLabelsMessage {
