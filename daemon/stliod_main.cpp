@@ -52,8 +52,11 @@ void reload(const std::string& path, daemon::DaemonConfig& current, daemon::Pipe
   try {
     const daemon::DaemonConfig fresh = daemon::loadDaemonConfig(path);
     current.status_period = fresh.status_period;
+    current.max_lag = fresh.max_lag;
     pipeline.setStatusPeriod(fresh.status_period);
+    pipeline.setMaxLag(fresh.max_lag);
     log("SIGHUP: reloaded " + path + " (status_period " + std::to_string(fresh.status_period) +
+        " s, max_lag " + std::to_string(fresh.max_lag) +
         " s); sensor, DDS, queue and map settings take effect at the next start");
   } catch (const std::exception& e) {
     log("SIGHUP: kept the running config, the new one is invalid: " + std::string(e.what()));

@@ -67,7 +67,8 @@ struct Pipeline::Impl {
         cloud_queue(c.cloud_queue),
         scan_queue(c.scan_queue),
         output_queue(c.output_queue),
-        status_period(c.status_period) {
+        status_period(c.status_period),
+        max_lag(c.max_lag) {
     for (auto& h : heartbeat_ns) h = nowNs();
     decode_thread = std::thread([this] { decodeLoop(); });
     estimate_thread = std::thread([this] { estimateLoop(); });
@@ -173,7 +174,7 @@ struct Pipeline::Impl {
         // is the oldest, the window is allowed on top. Undecodable scans are never dropped.
         if (const ScanOutput* oldest = oldestHeld(in_flight); oldest != nullptr) {
           const bool init_backlog = oldest->header.stamp_ns <= last_stamp_before_pose;
-          const double allowance = config.max_lag + (init_backlog ? config.lio.init.window : 0.0);
+          const double allowance = max_lag + (init_backlog ? config.lio.init.window : 0.0);
           if ((d.output.header.stamp_ns - oldest->header.stamp_ns) * 1e-9 > allowance) {
             ++scans_dropped;
             continue;
@@ -345,7 +346,7 @@ struct Pipeline::Impl {
   bool stopped = false;
   bool pose_seen = false;                      // estimator thread only
   int64_t last_stamp_before_pose = INT64_MIN;  // estimator thread only
-  std::atomic<double> status_period;
+  std::atomic<double> status_period, max_lag;  // reloadable
   std::atomic<int64_t> heartbeat_ns[3];
   // Input side: written by the callbacks and the decoder, read by the status report.
   std::atomic<uint64_t> imu_received{0}, imu_rejected{0}, imu_overflows{0};
@@ -413,6 +414,8 @@ void Pipeline::pushLivox(io::LivoxCustomMessage&& cloud) {
 void Pipeline::stop() { impl_->stop(); }
 
 void Pipeline::setStatusPeriod(double seconds) { impl_->status_period = seconds; }
+
+void Pipeline::setMaxLag(double seconds) { impl_->max_lag = seconds; }
 
 Pipeline::Counters Pipeline::counters() const {
   const Impl& p = *impl_;

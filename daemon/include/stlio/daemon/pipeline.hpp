@@ -80,6 +80,7 @@ class Pipeline {
   void stop();
   // Safe to change while running (SIGHUP).
   void setStatusPeriod(double seconds);
+  void setMaxLag(double seconds);
 
   struct Counters {
     uint64_t imu_received = 0, imu_rejected = 0, imu_overflows = 0;
