@@ -39,6 +39,8 @@ add_subdirectory(core)
 add_subdirectory(tools)
 add_subdirectory(daemon)
 
+include(cmake/install.cmake)
+
 if(STLIO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

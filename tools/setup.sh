@@ -17,6 +17,8 @@ packages=(
   # tests: an independent bag writer, plots
   catch2 python3-rosbag python3-roslz4 python3-sensor-msgs python3-nav-msgs python3-numpy
   gnuplot-nox
+  # the systemd unit's check (systemd-analyze verify) and the Debian package (dpkg-shlibdeps)
+  systemd dpkg-dev
 )
 
 # One dpkg-query for all packages keeps the already-installed case fast.
