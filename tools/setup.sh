@@ -14,6 +14,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   # recordings: ROS 1 bags without ROS, ROS 2 MCAP compression
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libzstd-dev liblz4-dev libbz2-dev
+  libsqlite3-dev
   # tests: an independent bag writer, plots
   catch2 python3-rosbag python3-roslz4 python3-sensor-msgs python3-nav-msgs python3-numpy
   gnuplot-nox
@@ -29,13 +30,38 @@ for p in "${packages[@]}"; do
   if ! grep -qx "$p" <<<"$installed"; then missing+=("$p"); fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "stlio setup: installing ${#missing[@]} package(s): ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "stlio setup: installing ${#missing[@]} package(s): ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The independent ROS 2 bag writer of the tests (tests/fixtures/ros2bag: @mcap/core,
+# @foxglove/rosmsg2-serialization, better-sqlite3, from the npm registry, pinned by its
+# package-lock.json). Installed once per lock file into a cache outside the work tree and linked
+# in, so a fresh clone (CI) does not rebuild better-sqlite3 every time.
+fixture="$(cd "$(dirname "$0")/.." && pwd)/tests/fixtures/ros2bag"
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+  echo "stlio setup: installing nodejs and npm (the tests' ROS 2 bag writer)"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -qq
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+lock_hash=$(sha256sum "$fixture/package-lock.json" | cut -c1-16)
+cache="${XDG_CACHE_HOME:-$HOME/.cache}/stlio/ros2bag-writer-$lock_hash"
+if [ ! -f "$cache/node_modules/.stlio-complete" ]; then
+  echo "stlio setup: installing the tests' ROS 2 bag writer (npm ci, about 2 min) into $cache"
+  rm -rf "$cache"
+  mkdir -p "$cache"
+  cp "$fixture/package.json" "$fixture/package-lock.json" "$cache/"
+  (cd "$cache" && npm ci --no-audit --no-fund --loglevel=error)
+  touch "$cache/node_modules/.stlio-complete"
+fi
+if [ "$(readlink "$fixture/node_modules" 2> /dev/null)" != "$cache/node_modules" ]; then
+  rm -rf "$fixture/node_modules"
+  ln -s "$cache/node_modules" "$fixture/node_modules"
+fi

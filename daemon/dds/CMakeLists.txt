@@ -9,6 +9,7 @@ add_library(stlio_dds STATIC
   src/endpoint.cpp
   src/scan_facts.cpp
   src/points_endpoints.cpp
+  src/cdr.cpp
 )
 target_include_directories(stlio_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

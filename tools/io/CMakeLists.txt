@@ -2,6 +2,9 @@
 # stlio::Scan, TUM trajectories, PCD maps. ROS and PCL stay private to this library's .cpp files.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/rosbag_storage.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/pcl_io.cmake)
+# ROS 2 bags: MCAP chunks (zstd, lz4 frames) and sqlite3 .db3.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ROS2BAG_DEPS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3)
 
 add_library(stlio_io STATIC
   src/messages.cpp
@@ -20,9 +23,12 @@ add_library(stlio_io STATIC
   src/tum.cpp
   src/pcd_write.cpp
   src/pcd_read.cpp
+  src/ros2_bag.cpp
+  src/mcap_file.cpp
+  src/db3_file.cpp
 )
 target_include_directories(stlio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(stlio_io
   PUBLIC stlio_core Eigen3::Eigen
-  PRIVATE stlio::rosbag_storage stlio::pcl_io stlio_warnings)
+  PRIVATE stlio::rosbag_storage stlio::pcl_io PkgConfig::ROS2BAG_DEPS stlio_warnings)

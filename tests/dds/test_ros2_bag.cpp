@@ -1,0 +1,140 @@
+// ROS 2 bags written by an independent implementation (tests/fixtures/ros2bag: @mcap/core with
+// zstd / lz4 / no compression, better-sqlite3 for .db3, CDR by @foxglove/rosmsg2-serialization)
+// from a simulated ROS 1 bag read back message for message as that bag.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "../eval/run_program.hpp"
+#include "../run/run_test_data.hpp"
+#include "stlio/dds/cdr.hpp"
+#include "stlio/dds/dds_error.hpp"
+#include "stlio/io/bag.hpp"
+#include "stlio/io/ros2_bag.hpp"
+
+namespace fs = std::filesystem;
+using namespace stlio;
+
+namespace {
+
+struct Ros1Data {
+  std::vector<std::pair<int64_t, io::ImuMessage>> imu;  // receive time, message
+  std::vector<std::pair<int64_t, io::PointCloud2Message>> clouds;
+  std::string imu_topic, points_topic;
+};
+
+Ros1Data readRos1(const std::string& bag) {
+  Ros1Data d;
+  io::BagHandlers h;
+  h.imu = [&](const std::string& t, int64_t r, const io::ImuMessage& m) {
+    d.imu_topic = t;
+    d.imu.emplace_back(r, m);
+  };
+  h.cloud = [&](const std::string& t, int64_t r, const io::PointCloud2Message& m) {
+    d.points_topic = t;
+    d.clouds.emplace_back(r, m);
+  };
+  io::BagReader(bag).read({}, h);
+  return d;
+}
+
+// The simulated bag converted once per test binary run into DIR/ros2-{none,zstd,lz4}.mcap and
+// DIR/ros2.db3 by the independent writer.
+std::string convert(const std::string& dir, const std::string& ros1_bag) {
+  const std::string prefix = dir + "/ros2";
+  const auto r = eval::test::runProgram(
+      {"/usr/bin/node", std::string(STLIO_SOURCE_DIR) + "/tests/fixtures/ros2bag/ros1_to_ros2.js",
+       ros1_bag, prefix},
+      dir);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  return prefix;
+}
+
+}  // namespace
+
+TEST_CASE("ROS 2 bags from an independent writer read back as the ROS 1 bag they came from") {
+  const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/ros2_bags";
+  const std::string ros1 = run::test::simulate(dir, "vlp16", 3.0);
+  const std::string prefix = convert(dir, ros1);
+  const Ros1Data expected = readRos1(ros1);
+  REQUIRE(expected.clouds.size() >= 25);
+  REQUIRE(expected.imu.size() >= 500);
+
+  for (const std::string& file :
+       {prefix + "-none.mcap", prefix + "-zstd.mcap", prefix + "-lz4.mcap", prefix + ".db3"}) {
+    INFO(file);
+    REQUIRE(io::isRos2Bag(file));
+    const io::Ros2BagReader bag(file);
+    std::map<std::string, io::Ros2Topic> topics;
+    for (const io::Ros2Topic& t : bag.topics()) topics[t.name] = t;
+    REQUIRE(topics.size() == 2);
+    CHECK(topics[expected.imu_topic].type == "sensor_msgs/msg/Imu");
+    CHECK(topics[expected.imu_topic].serialization_format == "cdr");
+    CHECK(topics[expected.imu_topic].message_count == expected.imu.size());
+    CHECK(topics[expected.points_topic].type == "sensor_msgs/msg/PointCloud2");
+    CHECK(topics[expected.points_topic].message_count == expected.clouds.size());
+
+    size_t n_imu = 0, n_cloud = 0;
+    bool all_equal = true;
+    bag.read({}, [&](const io::Ros2Message& m) {
+      if (m.topic == expected.imu_topic) {
+        const auto& [receive, want] = expected.imu.at(n_imu++);
+        const io::ImuMessage got = dds::decodeCdr<io::ImuMessage>(m.data, m.size);
+        all_equal &= m.log_time_ns == receive && got.header.stamp_ns == want.header.stamp_ns &&
+                     got.header.frame_id == want.header.frame_id &&
+                     got.angular_velocity == want.angular_velocity &&
+                     got.linear_acceleration == want.linear_acceleration &&
+                     got.orientation.coeffs() == want.orientation.coeffs() &&
+                     got.linear_acceleration_covariance == want.linear_acceleration_covariance;
+      } else {
+        const auto& [receive, want] = expected.clouds.at(n_cloud++);
+        const io::PointCloud2Message got = dds::decodeCdr<io::PointCloud2Message>(m.data, m.size);
+        bool fields = got.fields.size() == want.fields.size();
+        for (size_t i = 0; fields && i < got.fields.size(); ++i)
+          fields = got.fields[i].name == want.fields[i].name &&
+                   got.fields[i].offset == want.fields[i].offset &&
+                   got.fields[i].datatype == want.fields[i].datatype &&
+                   got.fields[i].count == want.fields[i].count;
+        all_equal &= m.log_time_ns == receive && fields &&
+                     got.header.stamp_ns == want.header.stamp_ns && got.width == want.width &&
+                     got.height == want.height && got.point_step == want.point_step &&
+                     got.row_step == want.row_step && got.is_dense == want.is_dense &&
+                     got.data == want.data;
+      }
+    });
+    CHECK(n_imu == expected.imu.size());
+    CHECK(n_cloud == expected.clouds.size());
+    CHECK(all_equal);
+  }
+}
+
+TEST_CASE("broken ROS 2 bags and payloads are clear errors") {
+  using Catch::Contains;
+  const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/ros2_bags_broken";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/not.mcap") << "this is not an MCAP file";
+  CHECK_THROWS_WITH(io::Ros2BagReader(dir + "/not.mcap"), Contains("not an MCAP file"));
+  std::ofstream(dir + "/not.db3") << "nor an sqlite database";
+  CHECK_THROWS_AS(io::Ros2BagReader(dir + "/not.db3"), io::Ros2BagError);
+  CHECK_THROWS_WITH(io::Ros2BagReader(dir + "/missing.mcap"), Contains("missing.mcap"));
+  // An MCAP magic followed by a record cut short.
+  std::ofstream cut(dir + "/cut.mcap", std::ios::binary);
+  const char magic[] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n', '\x01',
+                        '\x40', 0,   0,   0,   0,   0,   0,    0};
+  cut.write(magic, sizeof magic);
+  cut.close();
+  CHECK_THROWS_WITH(io::Ros2BagReader(dir + "/cut.mcap"), Contains("truncated"));
+
+  const uint8_t short_payload[] = {0, 1, 0};
+  CHECK_THROWS_WITH(dds::decodeCdr<io::ImuMessage>(short_payload, 3), Contains("no header"));
+  const uint8_t xcdr2[] = {0, 7, 0, 0, 1, 2, 3, 4};
+  CHECK_THROWS_WITH(dds::decodeCdr<io::ImuMessage>(xcdr2, sizeof xcdr2), Contains("encapsulation"));
+  // A cloud whose data sequence claims more bytes than there are.
+  std::vector<uint8_t> bad = {0, 1, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0};
+  bad.insert(bad.end(), {4, 0, 0, 0, 'a', 'b', 'c', 0, 1, 0, 0, 0, 1, 0, 0,    0,    0, 0,
+                         0, 0, 0, 0, 0,   0,   0,   0, 0, 0, 0, 0, 0, 0, 0xff, 0xff, 0, 0});
+  CHECK_THROWS_WITH(dds::decodeCdr<io::PointCloud2Message>(bad.data(), bad.size()),
+                    Contains("malformed"));
+}
