@@ -38,22 +38,26 @@ std::vector<Eigen::Vector3f> pcdPoints(const std::string& path) {
 
 }  // namespace
 
-// stlio-run on `bag`, then the same bag through replay -> stliod -> record, and every output
-// compared: the same estimator on the same inputs gives identical bytes, whatever the DDS timing.
-static void checkDaemonEqualsRun(const std::string& dir, const std::string& bag,
-                                 const std::string& sensor, int domain,
-                                 const std::string& points_type) {
+// stlio-run on `bag` into DIR/run.
+static void runOffline(const std::string& dir, const std::string& bag, const std::string& sensor) {
   const auto offline = runProgram(
       {STLIO_RUN_PROGRAM, bag, "--config", sensor, "--out", dir + "/run", "--quiet"}, dir);
   REQUIRE(offline.exit_code == 0);
+}
 
+// `replay_bag` through replay -> stliod -> record in DIR, every output compared with the
+// offline run in OFFLINE/run: the same estimator on the same inputs gives identical bytes,
+// whatever the DDS timing.
+static void checkDaemonEqualsRun(const std::string& dir, const std::string& offline,
+                                 const std::string& replay_bag, const std::string& sensor,
+                                 int domain, const std::string& points_type) {
   const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain, "",
                                                             "  points_type: " + points_type + "\n");
   BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
   BackgroundProcess recorder({STLIO_RECORD_PROGRAM, "--out", dir + "/rec", "--config", sensor,
                               "--domain", std::to_string(domain), "--points-type", points_type},
                              dir + "/record.log");
-  const auto replay = runProgram(replayArgs(bag, domain), dir);
+  const auto replay = runProgram(replayArgs(replay_bag, domain), dir);
   INFO(replay.err);
   CHECK(replay.exit_code == 0);
   daemon.signal(SIGTERM);
@@ -62,27 +66,29 @@ static void checkDaemonEqualsRun(const std::string& dir, const std::string& bag,
   CHECK(recorder.wait() == 0);
   INFO(recorder.log());
 
-  const std::string run_tum = run::test::slurp(dir + "/run/trajectory.tum");
-  CHECK(run::test::lines(dir + "/run/trajectory.tum").size() > 40);
+  const std::string run_tum = run::test::slurp(offline + "/run/trajectory.tum");
+  CHECK(run::test::lines(offline + "/run/trajectory.tum").size() > 40);
   CHECK(run::test::slurp(dir + "/rec/trajectory.tum") == run_tum);
   CHECK(run::test::slurp(dir + "/state/trajectory.tum") == run_tum);
-  const auto run_labels = run::test::readLabelClouds(dir + "/run/outputs.bag");
+  const auto run_labels = run::test::readLabelClouds(offline + "/run/outputs.bag");
   const auto rec_labels = run::test::readLabelClouds(dir + "/rec/outputs.bag");
   REQUIRE(rec_labels.size() == run_labels.size());
   for (size_t i = 0; i < run_labels.size(); ++i) {
     CHECK(rec_labels[i].header.stamp_ns == run_labels[i].header.stamp_ns);
     CHECK(rec_labels[i].data == run_labels[i].data);
   }
-  CHECK(run::test::slurp(dir + "/rec/outputs.bag") == run::test::slurp(dir + "/run/outputs.bag"));
-  CHECK(pcdPoints(dir + "/rec/static_map.pcd") == pcdPoints(dir + "/run/static_map.pcd"));
-  CHECK(pcdPoints(dir + "/state/static_map.pcd") == pcdPoints(dir + "/run/static_map.pcd"));
+  CHECK(run::test::slurp(dir + "/rec/outputs.bag") ==
+        run::test::slurp(offline + "/run/outputs.bag"));
+  CHECK(pcdPoints(dir + "/rec/static_map.pcd") == pcdPoints(offline + "/run/static_map.pcd"));
+  CHECK(pcdPoints(dir + "/state/static_map.pcd") == pcdPoints(offline + "/run/static_map.pcd"));
   CHECK(daemon.log().find("0 dropped, 0 rejected") != std::string::npos);
 }
 
 TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and map") {
   const std::string dir = caseDir("same_as_run");
   const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
-  checkDaemonEqualsRun(dir, bag, run::test::sensorConfig("vlp16"), 61, "pointcloud2");
+  runOffline(dir, bag, run::test::sensorConfig("vlp16"));
+  checkDaemonEqualsRun(dir, dir, bag, run::test::sensorConfig("vlp16"), 61, "pointcloud2");
 }
 
 TEST_CASE(
@@ -90,7 +96,30 @@ TEST_CASE(
     "outputs") {
   const std::string dir = caseDir("same_as_run_livox");
   const std::string bag = run::test::simulate(dir, "avia", 6.0);  // livox_ros_driver/CustomMsg
-  checkDaemonEqualsRun(dir, bag, run::test::sensorConfig("avia"), 67, "livox_interfaces");
+  runOffline(dir, bag, run::test::sensorConfig("avia"));
+  checkDaemonEqualsRun(dir, dir, bag, run::test::sensorConfig("avia"), 67, "livox_interfaces");
+}
+
+TEST_CASE("ROS 2 bags from an independent writer replay into stliod as their ROS 1 bag does") {
+  const std::string dir = caseDir("ros2_bags");
+  const std::string bag = run::test::simulate(dir, "vlp16", 5.0);
+  const std::string sensor = run::test::sensorConfig("vlp16");
+  runOffline(dir, bag, sensor);
+  // The same recording as MCAP (zstd, lz4, uncompressed chunks) and sqlite3, written by
+  // @mcap/core / better-sqlite3 with CDR from @foxglove/rosmsg2-serialization.
+  const auto convert = runProgram(
+      {"/usr/bin/node", std::string(STLIO_SOURCE_DIR) + "/tests/fixtures/ros2bag/ros1_to_ros2.js",
+       bag, dir + "/ros2"},
+      dir);
+  INFO(convert.err);
+  REQUIRE(convert.exit_code == 0);
+  for (const char* kind : {"-zstd.mcap", "-lz4.mcap", "-none.mcap", ".db3"}) {
+    const std::string file = dir + "/ros2" + kind;
+    INFO(file);
+    const std::string run_dir = dir + "/daemon" + kind;
+    fs::create_directories(run_dir);
+    checkDaemonEqualsRun(run_dir, dir, file, sensor, 69, "pointcloud2");
+  }
 }
 
 TEST_CASE("a late subscriber rebuilds the map from a snapshot and the deltas after it") {

@@ -6,10 +6,10 @@
 #include <limits>
 #include <thread>
 
+#include "recording.hpp"
 #include "stlio/dds/endpoint.hpp"
 #include "stlio/dds/points_endpoints.hpp"
 #include "stlio/dds/stlio_messages.hpp"
-#include "stlio/io/bag.hpp"
 #include "stlio/run/progress_bar.hpp"
 #include "stlio/run/topic_selection.hpp"
 
@@ -33,23 +33,20 @@ class Replayer {
         labels_(participant_, o.labels_topic, dds::reliableQos(100),
                 [this](dds::ScanLabelsMessage&&) { ++acknowledged_; }) {}
 
-  ReplayCounts run(const io::BagReader& bag, const run::SelectedTopics& topics) {
+  ReplayCounts run(const Recording& recording, const run::SelectedTopics& topics) {
     const auto wall_start = Clock::now();
-    loadImu(bag, topics.imu);
+    recording.readImu(topics.imu, [&](int64_t receive_ns, const io::ImuMessage& m) {
+      if (first_ns_ == kUnset) first_ns_ = receive_ns;
+      imu_queue_.push_back({receive_ns, m});
+    });
     waitForSubscribers();
     run::ProgressBar progress(options_.progress ? stderr : nullptr, topics.points_messages);
-    io::BagHandlers h;
-    h.cloud = [&](const std::string&, int64_t receive_ns, const io::PointCloud2Message& m) {
+    auto cloud = [&](int64_t receive_ns, const auto& m) {
       if (!inWindow(receive_ns)) return;
       onCloud(receive_ns, m);
       progress.update(++clouds_seen_, counts_.clouds);
     };
-    h.livox = [&](const std::string&, int64_t receive_ns, const io::LivoxCustomMessage& m) {
-      if (!inWindow(receive_ns)) return;
-      onCloud(receive_ns, m);
-      progress.update(++clouds_seen_, counts_.clouds);
-    };
-    bag.read({topics.points}, h);
+    recording.readClouds(topics.points, cloud, cloud);
     publishImuUntil(std::numeric_limits<int64_t>::max());
     if (options_.rate <= 0) waitForAcks(0);
     progress.finish();
@@ -62,15 +59,6 @@ class Replayer {
   static dds::TopicQos qos(const ReplayOptions& o) {
     // Deep history: a flow-controlled replay writes bursts of IMU ahead of the clouds.
     return o.reliable ? dds::reliableQos(1000) : dds::sensorDataQos();
-  }
-
-  void loadImu(const io::BagReader& bag, const std::string& topic) {
-    io::BagHandlers h;
-    h.imu = [&](const std::string&, int64_t receive_ns, const io::ImuMessage& m) {
-      if (first_ns_ == kUnset) first_ns_ = receive_ns;
-      imu_queue_.push_back({receive_ns, m});
-    };
-    bag.read({topic}, h);
   }
 
   bool inWindow(int64_t receive_ns) {
@@ -181,9 +169,9 @@ class Replayer {
 }  // namespace
 
 ReplayCounts replayBag(const ReplayOptions& options) {
-  const io::BagReader bag(options.bag);
+  const std::unique_ptr<Recording> recording = Recording::open(options.bag);
   const run::SelectedTopics topics =
-      run::selectTopics(bag.topics(), options.imu_topic, options.points_topic);
+      run::selectTopics(recording->topics(), options.imu_topic, options.points_topic);
   dds::PointsType type = dds::PointsType::kPointCloud2;
   if (topics.points_kind == run::CloudKind::kLivoxCustom) {
     // ROS 2 names the CustomMsg by driver: livox_ros_driver2 keeps its name, the ROS 1
@@ -196,10 +184,11 @@ ReplayCounts replayBag(const ReplayOptions& options) {
       throw std::runtime_error("--livox-type must name a Livox type for " + topics.points);
   }
   if (options.log)
-    *options.log << "stlio-replay: " << topics.points << " (" << topics.points_datatype << ") -> "
-                 << options.points_out << " as " << dds::toString(type) << '\n';
+    *options.log << "stlio-replay: " << recording->kind() << ", " << topics.points << " ("
+                 << topics.points_datatype << ") -> " << options.points_out << " as "
+                 << dds::toString(type) << '\n';
   Replayer replayer(options, type);
-  return replayer.run(bag, topics);
+  return replayer.run(*recording, topics);
 }
 
 }  // namespace stlio::replay
