@@ -4,6 +4,7 @@
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <csignal>
+#include <set>
 #include <thread>
 
 #include "../dds/dds_test_helpers.hpp"
@@ -200,4 +201,39 @@ TEST_CASE("killing the replay mid-run and restarting it ends cleanly") {
     CHECK(poses[i].position.allFinite());
   }
   CHECK(fs::file_size(dir + "/state/static_map.pcd") > 1000);
+}
+
+TEST_CASE("a recorder started mid-run writes the rest, with the daemon's whole map") {
+  const int domain = 70;
+  const std::string dir = caseDir("late_recorder");
+  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
+  const std::string sensor = run::test::sensorConfig("vlp16");
+  const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain);
+  BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
+  dds::Participant participant(static_cast<uint32_t>(domain));
+  std::atomic<int> scans{0};
+  dds::Reader<dds::ScanLabelsMessage> labels(participant, "rt/stlio/labels", dds::reliableQos(),
+                                             [&](dds::ScanLabelsMessage&&) { ++scans; });
+  BackgroundProcess replay(replayArgs(bag, domain), dir + "/replay.log");
+  REQUIRE(waitUntil([&] { return scans.load() >= 30; }, 30));
+  BackgroundProcess recorder({STLIO_RECORD_PROGRAM, "--out", dir + "/rec", "--config", sensor,
+                              "--domain", std::to_string(domain)},
+                             dir + "/record.log");
+  CHECK(replay.wait() == 0);
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait() == 0);
+  CHECK(recorder.wait() == 0);
+  INFO(recorder.log());
+  // The map: whole (snapshot + deltas) and equal to the daemon's; the deltas check of the
+  // folder started from the snapshot, so it holds too.
+  CHECK(pcdPoints(dir + "/rec/static_map.pcd") == pcdPoints(dir + "/state/static_map.pcd"));
+  const std::string summary = run::test::slurp(dir + "/rec/summary.json");
+  CHECK(summary.find("\"replica_identical\": true") != std::string::npos);
+  // The trajectory: the scans after the join, each pose as the daemon's own.
+  const std::vector<std::string> all = run::test::lines(dir + "/state/trajectory.tum");
+  const std::vector<std::string> recorded = run::test::lines(dir + "/rec/trajectory.tum");
+  CHECK(recorded.size() > 20);
+  CHECK(recorded.size() < all.size());
+  const std::set<std::string> daemon_poses(all.begin(), all.end());
+  for (const std::string& line : recorded) CHECK(daemon_poses.count(line) == 1);
 }

@@ -128,8 +128,33 @@ class Recorder {
       ++status_messages_;
     }
     if (got) seen_any_ = true;
-    while (!waiting_.empty() && writeScan(outputs, waiting_.front())) waiting_.pop_front();
+    while (!waiting_.empty()) {
+      if (writeScan(outputs, waiting_.front())) {
+        waiting_.pop_front();
+      } else if (partsLost(waiting_.front())) {
+        ++counts_.inputs_missing;  // e.g. recording started mid-run: the rest is still written
+        waiting_.pop_front();
+      } else {
+        break;
+      }
+    }
     return got;
+  }
+
+  // A part of the scan will never come: every topic is ordered, and a later sample of the topic
+  // that lacks it is already here.
+  bool partsLost(const dds::ScanLabelsMessage& labels) const {
+    const int64_t stamp = labels.header.stamp_ns;
+    const bool input_lost =
+        inputs_.count(stamp) == 0 && !inputs_.empty() && inputs_.rbegin()->first > stamp;
+    if (input_lost || !labels.has_pose) return input_lost;
+    const int64_t pose_ns = run::secondsToNs(labels.facts.pose_time);
+    const bool odometry_lost = odometry_by_stamp_.count(pose_ns) == 0 &&
+                               !odometry_by_stamp_.empty() &&
+                               odometry_by_stamp_.rbegin()->first > pose_ns;
+    const bool delta_lost = deltas_by_stamp_.count(pose_ns) == 0 && !deltas_by_stamp_.empty() &&
+                            deltas_by_stamp_.rbegin()->first > pose_ns;
+    return odometry_lost || delta_lost;
   }
 
   // False while a part of the scan is still on its way.
@@ -149,6 +174,13 @@ class Recorder {
       auto odom = odometry_by_stamp_.find(pose_ns);
       auto delta = deltas_by_stamp_.find(pose_ns);
       if (odom == odometry_by_stamp_.end() || delta == deltas_by_stamp_.end()) return false;
+      // Joined after the first delta: the folder's deltas check starts from the map snapshot.
+      if (!replica_started_ && delta->second.version > 1) {
+        // Wait until the map holds this scan's delta (older deltas or a snapshot still coming).
+        if (!map_.synchronised() || map_.version() < delta->second.version) return false;
+        outputs.startReplicaFrom(map_.snapshot());
+      }
+      replica_started_ = true;
       odometry = std::move(odom->second);
       restorePose(odometry, r);
       r.map_delta = std::move(delta->second);
@@ -237,7 +269,7 @@ class Recorder {
   dds::StatusMessage last_status_;
   uint64_t status_messages_ = 0;
   std::vector<double> latencies_, pose_times_;
-  bool seen_any_ = false, have_index_ = false;
+  bool seen_any_ = false, have_index_ = false, replica_started_ = false;
   uint64_t next_index_ = 0;
 };
 

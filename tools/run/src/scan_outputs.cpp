@@ -92,6 +92,7 @@ void ScanOutputs::applyDelta(const MapDelta& delta) {
   m.added_points += delta.added.size();
   m.removed_regions += delta.removed.size();
   if (replica_broken_) return;
+  if (replica_seeded_ && delta.version <= replica_.version()) return;  // in the snapshot already
   try {
     replica_.apply(delta);
     ++m.deltas;
@@ -99,6 +100,11 @@ void ScanOutputs::applyDelta(const MapDelta& delta) {
     replica_broken_ = true;  // a core bug: reported, the saved map is still the core's
     problems_.push_back(std::string("static map deltas do not chain: ") + e.what());
   }
+}
+
+void ScanOutputs::startReplicaFrom(const MapSnapshot& snapshot) {
+  replica_.reset(snapshot);
+  replica_seeded_ = true;
 }
 
 void ScanOutputs::writeStaticMap(const StaticMap& map) {

@@ -40,6 +40,9 @@ class ScanOutputs {
   void writeStaticMap(const StaticMap& map);
   // The same from a map held elsewhere (the DDS recorder's, rebuilt from snapshot and deltas).
   void writeStaticMap(const MapSnapshot& saved, size_t refused_points);
+  // A subscriber that joined late (the DDS recorder): the deltas check starts from this map, and
+  // the results' deltas it already holds (versions up to its own) are skipped.
+  void startReplicaFrom(const MapSnapshot& snapshot);
   // Set when a result could not be paired with an input scan by stamp (a core bug).
   const std::vector<std::string>& problems() const { return problems_; }
 
@@ -62,6 +65,7 @@ class ScanOutputs {
   std::string map_path_;
   StaticMapReplica replica_;  // what a consumer of the deltas holds
   bool replica_broken_ = false;
+  bool replica_seeded_ = false;  // startReplicaFrom() was called
   std::vector<io::StampedPose> poses_;
   std::vector<std::string> problems_;
 };
