@@ -1,9 +1,11 @@
 // stlio-replay -> stliod -> stlio-record over loopback DDS, against stlio-run on the same bag.
 #include <sys/wait.h>
 
+#include <array>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <csignal>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
 
@@ -17,6 +19,7 @@
 #include "stlio/dds/stlio_messages.hpp"
 #include "stlio/io/pcd.hpp"
 #include "stlio/io/tum.hpp"
+#include "stlio/run/label_cloud.hpp"
 
 namespace fs = std::filesystem;
 using namespace stlio;
@@ -51,13 +54,16 @@ static void runOffline(const std::string& dir, const std::string& bag, const std
 // whatever the DDS timing.
 static void checkDaemonEqualsRun(const std::string& dir, const std::string& offline,
                                  const std::string& replay_bag, const std::string& sensor,
-                                 int domain, const std::string& points_type) {
+                                 int domain, const std::string& points_type,
+                                 const std::vector<std::string>& recorder_extra = {}) {
   const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain, "",
                                                             "  points_type: " + points_type + "\n");
   BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
-  BackgroundProcess recorder({STLIO_RECORD_PROGRAM, "--out", dir + "/rec", "--config", sensor,
-                              "--domain", std::to_string(domain), "--points-type", points_type},
-                             dir + "/record.log");
+  std::vector<std::string> recorder_args = {
+      STLIO_RECORD_PROGRAM,   "--out",         dir + "/rec", "--config", sensor, "--domain",
+      std::to_string(domain), "--points-type", points_type};
+  recorder_args.insert(recorder_args.end(), recorder_extra.begin(), recorder_extra.end());
+  BackgroundProcess recorder(recorder_args, dir + "/record.log");
   const auto replay = runProgram(replayArgs(replay_bag, domain), dir);
   INFO(replay.err);
   CHECK(replay.exit_code == 0);
@@ -89,7 +95,41 @@ TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and m
   const std::string dir = caseDir("same_as_run");
   const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
   runOffline(dir, bag, run::test::sensorConfig("vlp16"));
-  checkDaemonEqualsRun(dir, dir, bag, run::test::sensorConfig("vlp16"), 61, "pointcloud2");
+  checkDaemonEqualsRun(dir, dir, bag, run::test::sensorConfig("vlp16"), 61, "pointcloud2",
+                       {"--mcap"});
+
+  // outputs.mcap, read by an independent implementation (@mcap/core with CRC checks, CDR by
+  // @foxglove/rosmsg2-serialization from the file's own schemas), holds the same scans.
+  const auto summary = runProgram(
+      {"/usr/bin/node", std::string(STLIO_SOURCE_DIR) + "/tests/fixtures/ros2bag/mcap_summary.js",
+       dir + "/rec/outputs.mcap"},
+      dir);
+  INFO(summary.err);
+  REQUIRE(summary.exit_code == 0);
+  const nlohmann::json topics = nlohmann::json::parse(summary.out);
+  const auto& odometry = topics.at("/stlio/odometry");
+  const auto& labels = topics.at("/stlio/labels");
+  CHECK(odometry.at("type") == "nav_msgs/msg/Odometry");
+  CHECK(labels.at("type") == "sensor_msgs/msg/PointCloud2");
+  const std::vector<io::StampedPose> poses = io::readTum(dir + "/run/trajectory.tum");
+  REQUIRE(odometry.at("items").size() == poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const auto& item = odometry.at("items")[i];
+    CHECK(item[2].get<double>() == poses[i].position.x());
+    CHECK(item[3].get<double>() == poses[i].position.y());
+    CHECK(item[4].get<double>() == poses[i].position.z());
+  }
+  const auto clouds = run::test::readLabelClouds(dir + "/run/outputs.bag");
+  REQUIRE(labels.at("items").size() == clouds.size());
+  for (size_t i = 0; i < clouds.size(); ++i) {
+    std::array<int64_t, 4> histogram{};
+    const uint32_t n = clouds[i].width * clouds[i].height;
+    for (uint32_t p = 0; p < n; ++p)
+      ++histogram.at(clouds[i].data[p * clouds[i].point_step + run::kLabelOffset]);
+    const auto& item = labels.at("items")[i];
+    CHECK(item[2].get<int64_t>() == n);
+    for (int l = 0; l < 4; ++l) CHECK(item[3 + l].get<int64_t>() == histogram[l]);
+  }
 }
 
 TEST_CASE(

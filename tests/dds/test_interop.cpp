@@ -128,6 +128,7 @@ TEST_CASE("our odometry on the wire is ROS 2's nav_msgs/Odometry, byte for byte"
   REQUIRE(encoded.exit_code == 0);
   const std::vector<uint8_t> theirs = readFile(dir + "/theirs.cdr");
   CHECK(theirs == wire);
+  CHECK(dds::encodeCdr(sent) == wire);  // what stlio-record --mcap stores
   // And our decoder reads theirs back exactly.
   const io::OdometryMessage back =
       dds::decodeCdr<io::OdometryMessage>(theirs.data(), theirs.size());

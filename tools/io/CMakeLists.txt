@@ -26,6 +26,7 @@ add_library(stlio_io STATIC
   src/ros2_bag.cpp
   src/mcap_file.cpp
   src/db3_file.cpp
+  src/mcap_writer.cpp
 )
 target_include_directories(stlio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -6,13 +6,17 @@
 #include <deque>
 #include <fstream>
 #include <map>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "map_follower.hpp"
+#include "ros2_definitions.hpp"
+#include "stlio/dds/cdr.hpp"
 #include "stlio/dds/endpoint.hpp"
 #include "stlio/dds/points_endpoints.hpp"
 #include "stlio/dds/scan_facts.hpp"
+#include "stlio/io/ros2_bag.hpp"
 #include "stlio/run/label_cloud.hpp"
 #include "stlio/run/odometry_output.hpp"
 #include "stlio/run/output_folder.hpp"
@@ -58,6 +62,13 @@ class Recorder {
   RecordCounts run() {
     run::OutputFolder folder(options_.out_dir);
     run::ScanOutputs outputs(folder, summary_.config.output, summary_);
+    if (options_.mcap) {
+      mcap_ = std::make_unique<io::McapWriter>(folder.partPath("outputs.mcap"));
+      mcap_labels_ = mcap_->addChannel(run::kLabelsTopic, "sensor_msgs/msg/PointCloud2",
+                                       pointCloud2Definition());
+      mcap_odometry_ =
+          mcap_->addChannel(run::kOdometryTopic, "nav_msgs/msg/Odometry", odometryDefinition());
+    }
     sigset_t signals;
     sigemptyset(&signals);
     sigaddset(&signals, SIGINT);
@@ -78,6 +89,7 @@ class Recorder {
     poll(outputs, stopping);
     counts_.inputs_missing += waiting_.size();
     outputs.finish();
+    if (mcap_) mcap_->close();
     outputs.writeStaticMap(map_.snapshot(), 0);
     counts_.map_synchronised = map_.synchronised();
     counts_.snapshots = map_.snapshotsUsed();
@@ -197,6 +209,14 @@ class Recorder {
     ++summary_.scans_in;
     const bool decoded = labels.facts.message.rfind(kNotDecoded, 0) != 0;
     if (!decoded) ++summary_.decode_errors;
+    if (mcap_) {
+      // The same messages as outputs.bag, as ROS 2 CDR: the labels cloud and the odometry.
+      io::PointCloud2Message cloud = input->second;
+      if (decoded) run::setLabels(cloud, r.labels);
+      mcap_->write(mcap_labels_, stamp, dds::encodeCdr(cloud));
+      if (r.has_pose)
+        mcap_->write(mcap_odometry_, odometry.header.stamp_ns, dds::encodeCdr(odometry));
+    }
     outputs.addInput(std::move(input->second), decoded);
     inputs_.erase(input);
     if (decoded) outputs.addResult(r, r.has_pose ? &odometry : nullptr);
@@ -267,6 +287,8 @@ class Recorder {
   MapFollower map_;
   RecordCounts counts_;
   dds::StatusMessage last_status_;
+  std::unique_ptr<io::McapWriter> mcap_;
+  uint16_t mcap_labels_ = 0, mcap_odometry_ = 0;
   uint64_t status_messages_ = 0;
   std::vector<double> latencies_, pose_times_;
   bool seen_any_ = false, have_index_ = false, replica_started_ = false;

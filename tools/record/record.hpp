@@ -23,6 +23,7 @@ struct RecordOptions {
   std::string status_topic = "rt/stlio/status";
   double idle_timeout = 0;  // s; 0: wait for the daemon's "stopping" or a signal
   std::string stats_path;   // JSON of the daemon's figures seen live (latency, drops); optional
+  bool mcap = false;        // also DIR/outputs.mcap: the same topics as a ROS 2 bag
   std::ostream* log = nullptr;
 };
 

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--stats", o.stats_path,
                  "JSON of the daemon's live figures: latency, drops, odometry gaps");
+  app.add_flag("--mcap", o.mcap, "also write DIR/outputs.mcap (ROS 2 bag of the same topics)");
   CLI11_PARSE(app, argc, argv);
   o.log = &std::cerr;
   try {

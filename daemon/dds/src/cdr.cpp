@@ -51,10 +51,29 @@ Message decodeCdr(const uint8_t* data, size_t size) {
   return out;
 }
 
+template <class Message>
+std::vector<uint8_t> encodeCdr(const Message& message) {
+  std::vector<uint8_t> out;
+  Wire<Message>::withSample(message, [&](const void* sample) {
+    dds_ostream_t os;
+    dds_ostream_init(&os, 0, CDR_ENC_VERSION_1);
+    dds_stream_write(&os, static_cast<const char*>(sample), Wire<Message>::descriptor()->m_ops);
+    out.reserve(4 + os.m_index);
+    out = {0, DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN ? uint8_t{1} : uint8_t{0}, 0, 0};
+    out.insert(out.end(), os.m_buffer, os.m_buffer + os.m_index);
+    dds_ostream_fini(&os);
+    return DDS_RETCODE_OK;
+  });
+  return out;
+}
+
 template io::ImuMessage decodeCdr<io::ImuMessage>(const uint8_t*, size_t);
 template io::PointCloud2Message decodeCdr<io::PointCloud2Message>(const uint8_t*, size_t);
 template io::OdometryMessage decodeCdr<io::OdometryMessage>(const uint8_t*, size_t);
 template LivoxDriver2Message decodeCdr<LivoxDriver2Message>(const uint8_t*, size_t);
 template LivoxInterfacesMessage decodeCdr<LivoxInterfacesMessage>(const uint8_t*, size_t);
+template std::vector<uint8_t> encodeCdr(const io::ImuMessage&);
+template std::vector<uint8_t> encodeCdr(const io::PointCloud2Message&);
+template std::vector<uint8_t> encodeCdr(const io::OdometryMessage&);
 
 }  // namespace stlio::dds

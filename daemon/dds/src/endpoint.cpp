@@ -62,7 +62,8 @@ Writer<Message>::~Writer() {
 
 template <class Message>
 void Writer<Message>::write(const Message& message) {
-  const dds_return_t rc = Wire<Message>::write(writer_, message);
+  const dds_return_t rc =
+      Wire<Message>::withSample(message, [&](const void* s) { return dds_write(writer_, s); });
   if (rc < 0) throw DdsError("cannot write on '" + topic_ + "': " + dds_strretcode(rc));
 }
 

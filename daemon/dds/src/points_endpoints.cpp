@@ -28,9 +28,12 @@ PointsType parsePointsType(const std::string& text) {
 
 const char* toString(PointsType type) {
   switch (type) {
-    case PointsType::kPointCloud2: return "pointcloud2";
-    case PointsType::kLivoxDriver2: return "livox_ros_driver2";
-    case PointsType::kLivoxInterfaces: return "livox_interfaces";
+    case PointsType::kPointCloud2:
+      return "pointcloud2";
+    case PointsType::kLivoxDriver2:
+      return "livox_ros_driver2";
+    case PointsType::kLivoxInterfaces:
+      return "livox_interfaces";
   }
   return "?";
 }
@@ -51,8 +54,7 @@ PointsReader::PointsReader(const Participant& participant, const std::string& to
     }
     case PointsType::kLivoxInterfaces: {
       Reader<LivoxInterfacesMessage>::Callback cb;
-      if (on_livox)
-        cb = [f = std::move(on_livox)](LivoxInterfacesMessage&& m) { f(std::move(m)); };
+      if (on_livox) cb = [f = std::move(on_livox)](LivoxInterfacesMessage&& m) { f(std::move(m)); };
       interfaces_ = std::make_unique<Reader<LivoxInterfacesMessage>>(participant, topic, qos, cb);
       break;
     }

@@ -7,22 +7,22 @@ namespace {
 #define STLIO_FACT_PAIRS(X)                                                                       \
   X(propagate_ms, times.propagate)                                                                \
   X(undistort_ms, times.undistort)                                                                \
-  X(downsample_ms, times.downsample) X(stability_ms, times.stability) X(                          \
-      registration_ms, times.registration) X(map_update_ms, times.map_update)                     \
-      X(mapping_ms, times.mapping) X(downsampled_points, downsampled_points) X(                   \
-          matched_points, matched_points) X(iterations, iterations)                               \
-          X(degeneracy_rotation, degeneracy_rotation) X(degeneracy_position, degeneracy_position) \
-              X(condition_rotation, condition_rotation) X(condition_position, condition_position) \
-                  X(stable, stability.stable) X(unstable, stability.unstable)                     \
-                      X(unreliable, stability.unreliable) X(searches, stability.searches)         \
-                          X(fits, stability.fits) X(clusters, mapping.clusters)                   \
-                              X(dynamic_clusters, mapping.dynamic)                                \
-                                  X(false_positive_clusters, mapping.false_positive)              \
-                                      X(small_clusters, mapping.too_small)                        \
-                                          X(outlier_clusters, mapping.outliers)                   \
-                                              X(noise_points, mapping.noise_points)               \
-                                                  X(grown_points, mapping.grown_points)           \
-                                                      X(map_points, mapping.map_points)
+  X(downsample_ms, times.downsample)                                                              \
+  X(stability_ms, times.stability) X(registration_ms, times.registration)                         \
+      X(map_update_ms, times.map_update) X(mapping_ms, times.mapping) X(                          \
+          downsampled_points, downsampled_points) X(matched_points, matched_points)               \
+          X(iterations, iterations) X(degeneracy_rotation, degeneracy_rotation) X(                \
+              degeneracy_position, degeneracy_position) X(condition_rotation, condition_rotation) \
+              X(condition_position, condition_position) X(stable, stability.stable)               \
+                  X(unstable, stability.unstable) X(unreliable, stability.unreliable)             \
+                      X(searches, stability.searches) X(fits, stability.fits)                     \
+                          X(clusters, mapping.clusters) X(dynamic_clusters, mapping.dynamic)      \
+                              X(false_positive_clusters, mapping.false_positive)                  \
+                                  X(small_clusters, mapping.too_small)                            \
+                                      X(outlier_clusters, mapping.outliers)                       \
+                                          X(noise_points, mapping.noise_points)                   \
+                                              X(grown_points, mapping.grown_points)               \
+                                                  X(map_points, mapping.map_points)
 
 template <class To, class From>
 To as(From value) {

@@ -4,6 +4,7 @@
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "livox_interfaces.h"
@@ -19,13 +20,16 @@ namespace stlio::dds {
 template <class Message>
 struct Wire;
 
-#define STLIO_WIRE(Message, CType)                                          \
-  template <>                                                               \
-  struct Wire<Message> {                                                    \
-    using Sample = CType;                                                   \
-    static const dds_topic_descriptor_t* descriptor();                      \
-    static Message fromDds(const Sample& sample);                           \
-    static dds_return_t write(dds_entity_t writer, const Message& message); \
+// Called with a C sample built over a message's buffers (dds_write, or CDR encoding).
+using SampleUse = std::function<dds_return_t(const void* sample)>;
+
+#define STLIO_WIRE(Message, CType)                                                \
+  template <>                                                                     \
+  struct Wire<Message> {                                                          \
+    using Sample = CType;                                                         \
+    static const dds_topic_descriptor_t* descriptor();                            \
+    static Message fromDds(const Sample& sample);                                 \
+    static dds_return_t withSample(const Message& message, const SampleUse& use); \
   }
 
 STLIO_WIRE(io::ImuMessage, sensor_msgs_msg_dds__Imu_);

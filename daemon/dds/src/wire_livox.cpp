@@ -23,7 +23,7 @@ Message livoxFromDds(const Sample& s) {
 }
 
 template <class Sample, class Point, class PointSeq>
-dds_return_t livoxWrite(dds_entity_t writer, const io::LivoxCustomMessage& m) {
+dds_return_t livoxWithSample(const io::LivoxCustomMessage& m, const SampleUse& use) {
   std::vector<Point> points(m.points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const io::LivoxPoint& p = m.points[i];
@@ -36,7 +36,7 @@ dds_return_t livoxWrite(dds_entity_t writer, const io::LivoxCustomMessage& m) {
   s.lidar_id = m.lidar_id;
   for (int i = 0; i < 3; ++i) s.rsvd[i] = m.rsvd[i];
   s.points = borrowed<PointSeq>(points.data(), points.size());
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 }  // namespace
@@ -48,9 +48,10 @@ LivoxDriver2Message Wire<LivoxDriver2Message>::fromDds(const Sample& s) {
   return livoxFromDds<LivoxDriver2Message, Sample, livox_ros_driver2_msg_dds__CustomPoint_,
                       dds_sequence_livox_ros_driver2_msg_dds__CustomPoint_>(s);
 }
-dds_return_t Wire<LivoxDriver2Message>::write(dds_entity_t writer, const LivoxDriver2Message& m) {
-  return livoxWrite<Sample, livox_ros_driver2_msg_dds__CustomPoint_,
-                    dds_sequence_livox_ros_driver2_msg_dds__CustomPoint_>(writer, m);
+dds_return_t Wire<LivoxDriver2Message>::withSample(const LivoxDriver2Message& m,
+                                                   const SampleUse& use) {
+  return livoxWithSample<Sample, livox_ros_driver2_msg_dds__CustomPoint_,
+                         dds_sequence_livox_ros_driver2_msg_dds__CustomPoint_>(m, use);
 }
 
 const dds_topic_descriptor_t* Wire<LivoxInterfacesMessage>::descriptor() {
@@ -60,10 +61,10 @@ LivoxInterfacesMessage Wire<LivoxInterfacesMessage>::fromDds(const Sample& s) {
   return livoxFromDds<LivoxInterfacesMessage, Sample, livox_interfaces_msg_dds__CustomPoint_,
                       dds_sequence_livox_interfaces_msg_dds__CustomPoint_>(s);
 }
-dds_return_t Wire<LivoxInterfacesMessage>::write(dds_entity_t writer,
-                                                 const LivoxInterfacesMessage& m) {
-  return livoxWrite<Sample, livox_interfaces_msg_dds__CustomPoint_,
-                    dds_sequence_livox_interfaces_msg_dds__CustomPoint_>(writer, m);
+dds_return_t Wire<LivoxInterfacesMessage>::withSample(const LivoxInterfacesMessage& m,
+                                                      const SampleUse& use) {
+  return livoxWithSample<Sample, livox_interfaces_msg_dds__CustomPoint_,
+                         dds_sequence_livox_interfaces_msg_dds__CustomPoint_>(m, use);
 }
 
 }  // namespace stlio::dds

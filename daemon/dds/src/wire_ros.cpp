@@ -63,7 +63,7 @@ io::ImuMessage Wire<io::ImuMessage>::fromDds(const Sample& s) {
   return m;
 }
 
-dds_return_t Wire<io::ImuMessage>::write(dds_entity_t writer, const io::ImuMessage& m) {
+dds_return_t Wire<io::ImuMessage>::withSample(const io::ImuMessage& m, const SampleUse& use) {
   Sample s{};
   s.header = headerToDds(m.header);
   s.orientation = quaternion(m.orientation);
@@ -72,7 +72,7 @@ dds_return_t Wire<io::ImuMessage>::write(dds_entity_t writer, const io::ImuMessa
   copyArray(m.angular_velocity_covariance, s.angular_velocity_covariance);
   s.linear_acceleration = vector3(m.linear_acceleration);
   copyArray(m.linear_acceleration_covariance, s.linear_acceleration_covariance);
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 // --- sensor_msgs/PointCloud2
@@ -98,8 +98,8 @@ io::PointCloud2Message Wire<io::PointCloud2Message>::fromDds(const Sample& s) {
   return m;
 }
 
-dds_return_t Wire<io::PointCloud2Message>::write(dds_entity_t writer,
-                                                 const io::PointCloud2Message& m) {
+dds_return_t Wire<io::PointCloud2Message>::withSample(const io::PointCloud2Message& m,
+                                                      const SampleUse& use) {
   std::vector<sensor_msgs_msg_dds__PointField_> fields(m.fields.size());
   for (size_t i = 0; i < fields.size(); ++i)
     fields[i] = {cString(m.fields[i].name), m.fields[i].offset, m.fields[i].datatype,
@@ -114,7 +114,7 @@ dds_return_t Wire<io::PointCloud2Message>::write(dds_entity_t writer,
   s.row_step = m.row_step;
   s.data = borrowed<dds_sequence_octet>(m.data.data(), m.data.size());
   s.is_dense = m.is_dense;
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 // --- nav_msgs/Odometry
@@ -136,7 +136,8 @@ io::OdometryMessage Wire<io::OdometryMessage>::fromDds(const Sample& s) {
   return m;
 }
 
-dds_return_t Wire<io::OdometryMessage>::write(dds_entity_t writer, const io::OdometryMessage& m) {
+dds_return_t Wire<io::OdometryMessage>::withSample(const io::OdometryMessage& m,
+                                                   const SampleUse& use) {
   Sample s{};
   s.header = headerToDds(m.header);
   s.child_frame_id = cString(m.child_frame_id);
@@ -146,7 +147,7 @@ dds_return_t Wire<io::OdometryMessage>::write(dds_entity_t writer, const io::Odo
   s.twist.twist.linear = vector3(m.linear_velocity);
   s.twist.twist.angular = vector3(m.angular_velocity);
   copyArray(m.twist_covariance, s.twist.covariance);
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 }  // namespace stlio::dds

@@ -7,15 +7,16 @@ namespace stlio::dds {
 namespace {
 
 // ScanFacts' numeric members, the same names on both sides.
-#define STLIO_SCAN_FACTS_NUMBERS(X)                                                            \
-  X(pose_time)                                                                                 \
-  X(propagate_ms)                                                                              \
-  X(undistort_ms) X(downsample_ms) X(stability_ms) X(registration_ms) X(map_update_ms)         \
-      X(mapping_ms) X(decode_ms) X(latency_ms) X(downsampled_points) X(matched_points)         \
-          X(iterations) X(degeneracy_rotation) X(degeneracy_position) X(condition_rotation)    \
-              X(condition_position) X(stable) X(unstable) X(unreliable) X(searches) X(fits)    \
-                  X(clusters) X(dynamic_clusters) X(false_positive_clusters) X(small_clusters) \
-                      X(outlier_clusters) X(noise_points) X(grown_points) X(map_points)
+#define STLIO_SCAN_FACTS_NUMBERS(X)                                                                \
+  X(pose_time)                                                                                     \
+  X(propagate_ms)                                                                                  \
+  X(undistort_ms)                                                                                  \
+  X(downsample_ms) X(stability_ms) X(registration_ms) X(map_update_ms) X(mapping_ms) X(decode_ms)  \
+      X(latency_ms) X(downsampled_points) X(matched_points) X(iterations) X(degeneracy_rotation)   \
+          X(degeneracy_position) X(condition_rotation) X(condition_position) X(stable) X(unstable) \
+              X(unreliable) X(searches) X(fits) X(clusters) X(dynamic_clusters)                    \
+                  X(false_positive_clusters) X(small_clusters) X(outlier_clusters) X(noise_points) \
+                      X(grown_points) X(map_points)
 
 // Eigen's float vectors and the IDL's Point3f_ have the same layout: three packed floats.
 static_assert(sizeof(Eigen::Vector3f) == sizeof(stlio_msgs_msg_dds__Point3f_));
@@ -54,7 +55,7 @@ ScanLabelsMessage Wire<ScanLabelsMessage>::fromDds(const Sample& s) {
   return m;
 }
 
-dds_return_t Wire<ScanLabelsMessage>::write(dds_entity_t writer, const ScanLabelsMessage& m) {
+dds_return_t Wire<ScanLabelsMessage>::withSample(const ScanLabelsMessage& m, const SampleUse& use) {
   Sample s{};
   s.header = headerToDds(m.header);
   s.scan_index = m.scan_index;
@@ -65,7 +66,7 @@ dds_return_t Wire<ScanLabelsMessage>::write(dds_entity_t writer, const ScanLabel
   STLIO_SCAN_FACTS_NUMBERS(STLIO_TO)
 #undef STLIO_TO
   s.facts.message = cString(m.facts.message);
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 // --- MapDelta
@@ -86,7 +87,7 @@ MapDeltaMessage Wire<MapDeltaMessage>::fromDds(const Sample& s) {
   return m;
 }
 
-dds_return_t Wire<MapDeltaMessage>::write(dds_entity_t writer, const MapDeltaMessage& m) {
+dds_return_t Wire<MapDeltaMessage>::withSample(const MapDeltaMessage& m, const SampleUse& use) {
   Sample s{};
   s.header = headerToDds(m.header);
   s.version = m.delta.version;
@@ -96,7 +97,7 @@ dds_return_t Wire<MapDeltaMessage>::write(dds_entity_t writer, const MapDeltaMes
       reinterpret_cast<const stlio_msgs_msg_dds__VoxelKey_*>(m.delta.removed.data()),
       m.delta.removed.size());
   s.added = pointsToDds(m.delta.added);
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 // --- MapSnapshot
@@ -114,14 +115,15 @@ MapSnapshotMessage Wire<MapSnapshotMessage>::fromDds(const Sample& s) {
   return m;
 }
 
-dds_return_t Wire<MapSnapshotMessage>::write(dds_entity_t writer, const MapSnapshotMessage& m) {
+dds_return_t Wire<MapSnapshotMessage>::withSample(const MapSnapshotMessage& m,
+                                                  const SampleUse& use) {
   Sample s{};
   s.header = headerToDds(m.header);
   s.version = m.snapshot.version;
   s.resolution = m.snapshot.resolution;
   s.removal_voxel = m.snapshot.removal_voxel;
   s.points = pointsToDds(m.snapshot.points);
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 // --- Status
@@ -129,11 +131,12 @@ const dds_topic_descriptor_t* Wire<StatusMessage>::descriptor() {
   return &stlio_msgs_msg_dds__Status__desc;
 }
 
-#define STLIO_STATUS_NUMBERS(X)                                                                   \
-  X(uptime_s)                                                                                     \
-  X(imu_rate_hz)                                                                                  \
-  X(points_rate_hz) X(odometry_rate_hz) X(imu_received) X(scans_received) X(scans_processed)      \
-      X(scans_dropped) X(scans_rejected) X(imu_rejected) X(queue_overflows) X(condition_rotation) \
+#define STLIO_STATUS_NUMBERS(X)                                                             \
+  X(uptime_s)                                                                               \
+  X(imu_rate_hz)                                                                            \
+  X(points_rate_hz)                                                                         \
+  X(odometry_rate_hz) X(imu_received) X(scans_received) X(scans_processed) X(scans_dropped) \
+      X(scans_rejected) X(imu_rejected) X(queue_overflows) X(condition_rotation)            \
           X(condition_position) X(map_version) X(map_points)
 
 StatusMessage Wire<StatusMessage>::fromDds(const Sample& s) {
@@ -155,7 +158,7 @@ StatusMessage Wire<StatusMessage>::fromDds(const Sample& s) {
   return m;
 }
 
-dds_return_t Wire<StatusMessage>::write(dds_entity_t writer, const StatusMessage& m) {
+dds_return_t Wire<StatusMessage>::withSample(const StatusMessage& m, const SampleUse& use) {
   std::vector<stlio_msgs_msg_dds__StageLatency_> latency;
   for (const StageLatency& l : m.latency)
     latency.push_back({cString(l.stage), l.p50_ms, l.p99_ms, l.max_ms});
@@ -171,7 +174,7 @@ dds_return_t Wire<StatusMessage>::write(dds_entity_t writer, const StatusMessage
   s.latency =
       borrowed<dds_sequence_stlio_msgs_msg_dds__StageLatency_>(latency.data(), latency.size());
   s.queues = borrowed<dds_sequence_stlio_msgs_msg_dds__QueueDepth_>(queues.data(), queues.size());
-  return dds_write(writer, &s);
+  return use(&s);
 }
 
 }  // namespace stlio::dds

@@ -6,11 +6,17 @@
 // LivoxDriver2Message, LivoxInterfacesMessage.
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace stlio::dds {
 
 // Throws DdsError naming what is wrong (short, unknown encapsulation, malformed data).
 template <class Message>
 Message decodeCdr(const uint8_t* data, size_t size);
+
+// The CDR a DDS writer would send (little-endian XCDR1 with its 4-byte header), as ROS 2 bags
+// store messages.
+template <class Message>
+std::vector<uint8_t> encodeCdr(const Message& message);
 
 }  // namespace stlio::dds

@@ -54,4 +54,25 @@ class Ros2BagReader {
   std::vector<std::unique_ptr<Storage>> files_;
 };
 
+// A ROS 2 bag as one MCAP file (profile ros2, message encoding cdr, schemas ros2msg): Header,
+// Schema and Channel records, then the messages as they come (unchunked), DataEnd and Footer.
+// Readers that scan (rosbag2's MCAP plugin, @mcap/core's stream reader) take it as it is.
+class McapWriter {
+ public:
+  explicit McapWriter(const std::string& path);  // throws Ros2BagError
+  ~McapWriter();                                  // close()
+  McapWriter(const McapWriter&) = delete;
+  McapWriter& operator=(const McapWriter&) = delete;
+
+  // `definition`: the ROS 2 message definition text (rosbag2's concatenated .msg form).
+  uint16_t addChannel(const std::string& topic, const std::string& type,
+                      const std::string& definition);
+  void write(uint16_t channel, int64_t log_time_ns, const std::vector<uint8_t>& cdr);
+  void close();  // throws Ros2BagError when the file could not be written completely
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 }  // namespace stlio::io
