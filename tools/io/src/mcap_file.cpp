@@ -138,7 +138,9 @@ class McapFile : public Ros2BagReader::Storage {
           !in.read(reinterpret_cast<char*>(&length), 8))
         throw Ros2BagError(path_ + ": ends without DataEnd/Footer (truncated?)");
       if (op == kDataEnd || op == kFooter) return;
-      if (length > (uint64_t{1} << 34)) throw Ros2BagError(path_ + ": record length too large");
+      // 1 GiB: far above any real record (rosbag2 chunks are a few MB), and a corrupt length
+      // must not make us allocate the impossible.
+      if (length > (uint64_t{1} << 30)) throw Ros2BagError(path_ + ": record length too large");
       content.resize(length);
       if (!in.read(reinterpret_cast<char*>(content.data()), static_cast<std::streamsize>(length)))
         throw Ros2BagError(path_ + ": truncated record (opcode " + std::to_string(op) + ")");
@@ -168,7 +170,7 @@ class McapFile : public Ros2BagReader::Storage {
     const std::string compression = c.string();
     const uint64_t size = c.number<uint64_t>();
     const uint8_t* src = c.take(size);
-    if (uncompressed > (uint64_t{1} << 34)) throw Ros2BagError(path_ + ": chunk too large");
+    if (uncompressed > (uint64_t{1} << 30)) throw Ros2BagError(path_ + ": chunk too large");
     buffer.resize(uncompressed);
     if (compression.empty()) {
       if (size != uncompressed) throw Ros2BagError(path_ + ": chunk sizes disagree");
