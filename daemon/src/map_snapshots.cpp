@@ -30,7 +30,7 @@ void MapSnapshots::apply(Item& item) {
   if (broken_.load(std::memory_order_relaxed)) return;
   try {
     replica_.apply(item.delta.delta);
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {  // a version gap (a core bug), or out of memory
     problem_ = std::string("static map deltas do not chain: ") + e.what();
     broken_.store(true, std::memory_order_release);
     return;
@@ -39,11 +39,11 @@ void MapSnapshots::apply(Item& item) {
   last_snapshot_time_ = item.pose_time;
   dds::MapSnapshotMessage snap;
   snap.header = item.delta.header;
-  snap.snapshot = replica_.snapshot();
   try {
+    snap.snapshot = replica_.snapshot();
     writer_.write(snap);
-  } catch (const dds::DdsError&) {
-    // A slow late joiner: the next snapshot comes one period later.
+  } catch (const std::exception&) {
+    // A slow late joiner (or no memory for the copy): the next snapshot comes a period later.
   }
 }
 

@@ -139,6 +139,7 @@ struct Pipeline::Impl {
       while (lio.ready()) {
         worked = true;
         attach(in_flight, lio.processNext());
+        heartbeat_ns[1] = nowNs();  // progress, not loop turns: overload is not a hang
         takeInputs(lio, in_flight);
       }
       emitUndecodedFront(in_flight);
@@ -222,6 +223,7 @@ struct Pipeline::Impl {
     // The publisher is never expected to lag 64 scans behind; if it does, outputs wait here
     // rather than being lost (the estimator's queue then fills and drops by policy).
     while (!output_queue.try_enqueue(std::move(out))) {
+      heartbeat_ns[1] = nowNs();  // waiting for a slow publisher is not a hang
       publish_wake.signal();
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -235,7 +237,10 @@ struct Pipeline::Impl {
       heartbeat_ns[2] = nowNs();
       const bool upstream_done = estimate_done;
       ScanOutput out;
-      while (output_queue.try_dequeue(out)) publishOne(out);
+      while (output_queue.try_dequeue(out)) {
+        publishOne(out);
+        heartbeat_ns[2] = nowNs();
+      }
       const SteadyTime now = Clock::now();
       if (now >= next_status) {
         publishStatus(now);

@@ -138,3 +138,27 @@ TEST_CASE("broken ROS 2 bags and payloads are clear errors") {
   CHECK_THROWS_WITH(dds::decodeCdr<io::PointCloud2Message>(bad.data(), bad.size()),
                     Contains("malformed"));
 }
+
+TEST_CASE("a split rosbag2 folder plays its files in natural order (_2 before _10)") {
+  const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/ros2_bags_split";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/metadata.yaml") << "rosbag2_bagfile_information:\n  version: 5\n";
+  io::ImuMessage m;
+  for (int part : {10, 2, 1}) {
+    io::McapWriter w(dir + "/walk_" + std::to_string(part) + ".mcap");
+    const uint16_t ch = w.addChannel("/imu", "sensor_msgs/msg/Imu", "");
+    m.header.stamp_ns = int64_t{part} * 1000000000;
+    w.write(ch, m.header.stamp_ns, dds::encodeCdr(m));
+    w.close();
+  }
+  REQUIRE(io::isRos2Bag(dir));
+  const io::Ros2BagReader bag(dir);
+  REQUIRE(bag.topics().size() == 1);
+  CHECK(bag.topics()[0].message_count == 3);
+  std::vector<int64_t> stamps;
+  bag.read({}, [&](const io::Ros2Message& msg) {
+    stamps.push_back(dds::decodeCdr<io::ImuMessage>(msg.data, msg.size).header.stamp_ns);
+  });
+  CHECK(stamps == std::vector<int64_t>{1000000000, 2000000000, 10000000000});
+}

@@ -81,7 +81,10 @@ class Recorder {
       if (sigtimedwait(&signals, nullptr, &tick) > 0) break;
       const bool got = poll(outputs, stopping);
       if (got) last_message = Clock::now();
-      if (stopping && !got) break;  // the daemon's last status comes after its last scan
+      // The daemon's last status follows its last scan, but other topics may still be in
+      // flight (a large labels sample repaired by RELIABLE): stop once all has been quiet.
+      if (stopping && Clock::now() - last_message > std::chrono::milliseconds(500)) break;
+      if (restarted_) break;
       if (options_.idle_timeout > 0 && seen_any_ &&
           Clock::now() - last_message > std::chrono::duration<double>(options_.idle_timeout))
         break;
@@ -132,6 +135,18 @@ class Recorder {
     }
     for (dds::ScanLabelsMessage& m : labels_.take()) {
       got = true;
+      // scan_index going back: another daemon instance (a restart) began a new run, whose map
+      // and trajectory do not continue this one's. The recording ends with what it has.
+      const uint64_t last =
+          waiting_.empty() ? (have_index_ ? next_index_ - 1 : 0) : waiting_.back().scan_index;
+      if ((have_index_ || !waiting_.empty()) && m.scan_index < last) {
+        restarted_ = true;
+        summary_.warnings.push_back(
+            "the daemon restarted during the recording (scan_index went from " +
+            std::to_string(last) + " to " + std::to_string(m.scan_index) +
+            "): the folder holds the run before the restart");
+        break;
+      }
       waiting_.push_back(std::move(m));
     }
     for (dds::StatusMessage& s : status_.take()) {
@@ -145,12 +160,20 @@ class Recorder {
         waiting_.pop_front();
       } else if (partsLost(waiting_.front())) {
         ++counts_.inputs_missing;  // e.g. recording started mid-run: the rest is still written
+        noteIndex(waiting_.front().scan_index);
         waiting_.pop_front();
       } else {
         break;
       }
     }
     return got;
+  }
+
+  // Counts the scans the daemon dropped (jumps of scan_index).
+  void noteIndex(uint64_t index) {
+    if (have_index_ && index > next_index_) counts_.gaps += index - next_index_;
+    have_index_ = true;
+    next_index_ = index + 1;
   }
 
   // A part of the scan will never come: every topic is ordered, and a later sample of the topic
@@ -203,9 +226,7 @@ class Recorder {
       latencies_.push_back(labels.facts.latency_ms);
       pose_times_.push_back(labels.facts.pose_time);
     }
-    if (have_index_ && labels.scan_index != next_index_) ++counts_.gaps;
-    have_index_ = true;
-    next_index_ = labels.scan_index + 1;
+    noteIndex(labels.scan_index);
     ++summary_.scans_in;
     const bool decoded = labels.facts.message.rfind(kNotDecoded, 0) != 0;
     if (!decoded) ++summary_.decode_errors;
@@ -291,7 +312,7 @@ class Recorder {
   uint16_t mcap_labels_ = 0, mcap_odometry_ = 0;
   uint64_t status_messages_ = 0;
   std::vector<double> latencies_, pose_times_;
-  bool seen_any_ = false, have_index_ = false, replica_started_ = false;
+  bool seen_any_ = false, have_index_ = false, replica_started_ = false, restarted_ = false;
   uint64_t next_index_ = 0;
 };
 

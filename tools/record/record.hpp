@@ -29,7 +29,7 @@ struct RecordOptions {
 
 struct RecordCounts {
   uint64_t scans = 0, odometry = 0, deltas = 0, snapshots = 0, inputs_missing = 0;
-  uint64_t gaps = 0;  // scan_index jumps: scans the daemon dropped
+  uint64_t gaps = 0;  // scans the daemon dropped (the jumps of scan_index, summed)
   bool map_synchronised = false;
   uint64_t daemon_dropped = 0, daemon_rejected = 0;  // from the daemon's last status
   double latency_p50_ms = 0, latency_p99_ms = 0, latency_max_ms = 0;  // arrival -> odometry

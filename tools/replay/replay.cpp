@@ -31,7 +31,7 @@ class Replayer {
         imu_(participant_, o.imu_out, qos(o)),
         points_(participant_, o.points_out, qos(o), points_type),
         labels_(participant_, o.labels_topic, dds::reliableQos(100),
-                [this](dds::ScanLabelsMessage&&) { ++acknowledged_; }) {}
+                [this](dds::ScanLabelsMessage&& m) { onAck(m.header.stamp_ns); }) {}
 
   ReplayCounts run(const Recording& recording, const run::SelectedTopics& topics) {
     const auto wall_start = Clock::now();
@@ -119,38 +119,62 @@ class Replayer {
       publishImuUntil(receive_ns + static_cast<int64_t>(options_.imu_lead * 1e9));
     }
     points_.write(m);
+    in_flight_.push_back(m.header.stamp_ns);
     ++counts_.clouds;
+  }
+
+  // Cyclone's thread. A scan is acknowledged by its labels or by those of any later scan (one
+  // the daemon dropped never gets its own), so the newest acknowledged stamp is all we keep.
+  void onAck(int64_t stamp_ns) {
+    ++acknowledged_;
+    int64_t seen = newest_ack_ns_.load();
+    while (stamp_ns > seen && !newest_ack_ns_.compare_exchange_weak(seen, stamp_ns)) {
+    }
+  }
+
+  size_t unacknowledged() {
+    const int64_t newest = newest_ack_ns_.load();
+    while (!in_flight_.empty() && in_flight_.front() <= newest) in_flight_.pop_front();
+    return in_flight_.size();
   }
 
   // Until at most `in_flight` published scans are unacknowledged. While none comes, the IMU is
   // pushed further ahead in steps (the estimator may need more of it, e.g. to initialise); only
-  // when all of it is out and still nothing comes for `ack_timeout` is the wait given up.
+  // when all of it is out and still nothing comes for `ack_timeout` is the oldest scan given up,
+  // and after kMaxTimeouts of those in a row the replay stops: the daemon is gone.
   void waitForAcks(int in_flight) {
     const auto step = std::chrono::milliseconds(20);
     auto last_progress = Clock::now();
     auto last_push = last_progress;
-    uint64_t seen = acknowledged_;
-    while (counts_.clouds > acknowledged_ + static_cast<uint64_t>(std::max(in_flight, 0))) {
+    size_t seen = unacknowledged();
+    while (unacknowledged() > static_cast<size_t>(std::max(in_flight, 0))) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
       const auto now = Clock::now();
-      if (acknowledged_ != seen) {
-        seen = acknowledged_;
+      if (const size_t left = unacknowledged(); left != seen) {
+        seen = left;
         last_progress = last_push = now;
+        consecutive_timeouts_ = 0;
       } else if (!imu_queue_.empty() && now - last_push > step) {
         publishImuUntil(imu_queue_.front().receive_ns + kImuStepNs);
         last_push = now;
       } else if (imu_queue_.empty() &&
                  now - last_progress > std::chrono::duration<double>(options_.ack_timeout)) {
-        ++counts_.ack_timeouts;  // a dropped scan or a dead daemon: go on, counted
+        ++counts_.ack_timeouts;
+        if (++consecutive_timeouts_ >= kMaxTimeouts)
+          throw std::runtime_error("the daemon stopped acknowledging scans (" +
+                                   std::to_string(kMaxTimeouts) + " waits of " +
+                                   std::to_string(options_.ack_timeout) + " s in a row)");
         if (options_.log)
           *options_.log << "stlio-replay: warning: no acknowledgement for " << options_.ack_timeout
-                        << " s (scan " << counts_.clouds << ")\n";
-        acknowledged_ = counts_.clouds - static_cast<uint64_t>(std::max(in_flight, 0));
-        return;
+                        << " s (scan " << counts_.clouds << "); going on\n";
+        in_flight_.pop_front();  // given up
+        seen = in_flight_.size();
+        last_progress = now;
       }
     }
   }
 
+  static constexpr int kMaxTimeouts = 3;
   static constexpr int64_t kImuStepNs = 100000000;  // 0.1 s of IMU per push while waiting
   static constexpr int64_t kUnset = std::numeric_limits<int64_t>::min();
   const ReplayOptions& options_;
@@ -158,6 +182,9 @@ class Replayer {
   dds::Writer<io::ImuMessage> imu_;
   dds::PointsWriter points_;
   std::atomic<uint64_t> acknowledged_{0};
+  std::atomic<int64_t> newest_ack_ns_{std::numeric_limits<int64_t>::min()};
+  std::deque<int64_t> in_flight_;  // stamps of the published scans not yet acknowledged
+  int consecutive_timeouts_ = 0;
   dds::Reader<dds::ScanLabelsMessage> labels_;
   std::deque<TimedImu> imu_queue_;
   int64_t first_ns_ = kUnset, pace_origin_ns_ = kUnset;

@@ -50,8 +50,11 @@ Writer<Message>::Writer(const Participant& participant, const std::string& topic
     : topic_(topic) {
   topic_handle_ = createTopic<Message>(participant, topic);
   const QosHandle q(qos);
-  writer_ = checked(dds_create_writer(participant.handle(), topic_handle_, q.get(), nullptr),
-                    "cannot create a writer on '" + topic + "'");
+  writer_ = dds_create_writer(participant.handle(), topic_handle_, q.get(), nullptr);
+  if (writer_ < 0) {
+    dds_delete(topic_handle_);
+    checked(writer_, "cannot create a writer on '" + topic + "'");
+  }
 }
 
 template <class Message>
@@ -84,6 +87,7 @@ struct Reader<Message>::Listening {
   // Callbacks running: each one's end (release) is seen by the destructor (acquire) before the
   // callback's state goes. Cyclone's dds_delete already waits for them; this makes it visible.
   std::atomic<int> running{0};
+  std::atomic<uint64_t> failures{0};  // callbacks ended by an exception
   dds_listener_t* listener = nullptr;
   ~Listening() {
     if (listener) dds_delete_listener(listener);
@@ -106,20 +110,33 @@ Reader<Message>::Reader(const Participant& participant, const std::string& topic
       auto* l = static_cast<Listening*>(arg);
       if (!l->armed.load(std::memory_order_acquire)) return;
       l->running.fetch_add(1, std::memory_order_acquire);
-      for (;;) {
-        std::vector<Message> batch = takeFrom(reader, 16);
-        if (batch.empty()) break;
-        for (Message& m : batch) l->callback(std::move(m));
+      // Nothing may unwind into Cyclone's C frames: a failing sample (no memory) is counted.
+      try {
+        for (;;) {
+          std::vector<Message> batch = takeFrom(reader, 16);
+          if (batch.empty()) break;
+          for (Message& m : batch) l->callback(std::move(m));
+        }
+      } catch (...) {
+        l->failures.fetch_add(1, std::memory_order_relaxed);
       }
       l->running.fetch_sub(1, std::memory_order_release);
     });
     listening_->armed.store(true, std::memory_order_release);
   }
-  reader_ = checked(dds_create_reader(participant.handle(), topic_handle_, q.get(), listener),
-                    "cannot create a reader on '" + topic + "'");
-  waitset_ = checked(dds_create_waitset(participant.handle()), "cannot create a waitset");
-  read_condition_ = checked(dds_create_readcondition(reader_, DDS_ANY_STATE), "read condition");
-  checked(dds_waitset_attach(waitset_, read_condition_, 0), "cannot attach to the waitset");
+  try {
+    reader_ = checked(dds_create_reader(participant.handle(), topic_handle_, q.get(), listener),
+                      "cannot create a reader on '" + topic + "'");
+    waitset_ = checked(dds_create_waitset(participant.handle()), "cannot create a waitset");
+    read_condition_ = checked(dds_create_readcondition(reader_, DDS_ANY_STATE), "read condition");
+    checked(dds_waitset_attach(waitset_, read_condition_, 0), "cannot attach to the waitset");
+  } catch (...) {
+    // No destructor runs for a half-built reader: its callback must not outlive listening_.
+    if (waitset_ > 0) dds_delete(waitset_);
+    if (reader_ > 0) dds_delete(reader_);  // waits for a running callback
+    dds_delete(topic_handle_);
+    throw;
+  }
 }
 
 template <class Message>
@@ -148,12 +165,18 @@ std::vector<Message> Reader<Message>::takeFrom(int32_t reader, size_t max_sample
     const size_t want = std::min(kBatch, max_samples - out.size());
     const dds_return_t n = dds_take(reader, samples.data(), infos.data(), want, want);
     if (n <= 0) break;
+    // The loan goes back whatever happens while the samples are copied out.
+    struct Loan {
+      int32_t reader;
+      void** buffers;
+      int32_t count;
+      ~Loan() { dds_return_loan(reader, buffers, count); }
+    } loan{reader, samples.data(), n};
     for (dds_return_t i = 0; i < n; ++i) {
       if (infos[i].valid_data)
         out.push_back(Wire<Message>::fromDds(
             *static_cast<const typename Wire<Message>::Sample*>(samples[i])));
     }
-    dds_return_loan(reader, samples.data(), n);
     if (static_cast<size_t>(n) < want) break;
   }
   return out;

@@ -1,6 +1,7 @@
 #include "stlio/io/ros2_bag.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <map>
 
@@ -13,14 +14,43 @@ namespace {
 
 bool hasExtension(const fs::path& p, const char* ext) { return p.extension() == ext; }
 
-// A rosbag2 folder: its .mcap / .db3 files in name order (rosbag2 numbers split files _0, _1...).
+// Natural order: runs of digits compare as numbers, so bag_2 comes before bag_10.
+bool naturalLess(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) &&
+        std::isdigit(static_cast<unsigned char>(b[j]))) {
+      size_t ei = i, ej = j;
+      while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei]))) ++ei;
+      while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej]))) ++ej;
+      const std::string na = a.substr(i, ei - i), nb = b.substr(j, ej - j);
+      const size_t za = na.find_first_not_of('0'), zb = nb.find_first_not_of('0');
+      const std::string ta = za == std::string::npos ? "" : na.substr(za);
+      const std::string tb = zb == std::string::npos ? "" : nb.substr(zb);
+      if (ta.size() != tb.size()) return ta.size() < tb.size();
+      if (ta != tb) return ta < tb;
+      i = ei;
+      j = ej;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+// A rosbag2 folder: its .mcap / .db3 files in natural name order (rosbag2 numbers split files
+// _0, _1, ... _10).
 std::vector<fs::path> storageFiles(const fs::path& folder) {
   std::vector<fs::path> files;
   for (const fs::directory_entry& e : fs::directory_iterator(folder)) {
     if (e.is_regular_file() && (hasExtension(e.path(), ".mcap") || hasExtension(e.path(), ".db3")))
       files.push_back(e.path());
   }
-  std::sort(files.begin(), files.end());
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+    return naturalLess(a.filename().string(), b.filename().string());
+  });
   return files;
 }
 

@@ -32,6 +32,7 @@ struct PipelineConfig {
   LioConfig lio;
   io::CloudDecodeOptions decode;
   AccelUnit accel_unit = AccelUnit::kMetersPerSecondSquared;
+  // Queue capacities are lower bounds: moodycamel rounds each up (to 2^k - 1).
   size_t imu_queue = 8192;   // IMU samples (40 s at 200 Hz): never expected to fill
   size_t cloud_queue = 4;    // raw clouds waiting for the decoder
   size_t scan_queue = 4;     // decoded scans handed to the estimator
@@ -76,7 +77,9 @@ class Pipeline {
   void pushCloud(io::PointCloud2Message&& cloud);
   void pushLivox(io::LivoxCustomMessage&& cloud);
 
-  // Stops taking input, processes and publishes everything accepted, joins the threads.
+  // Stops taking input, processes and publishes everything accepted, joins the threads. Call it
+  // once the producers have stopped (stliod deletes its DDS readers first): a push racing with
+  // stop() may be counted as received and never come out.
   void stop();
   // Safe to change while running (SIGHUP).
   void setStatusPeriod(double seconds);

@@ -43,8 +43,9 @@ class Ros2BagReader {
   Ros2BagReader& operator=(const Ros2BagReader&) = delete;
 
   std::vector<Ros2Topic> topics() const;
-  // The messages of the given topics (all when empty) in log-time order per file (files of a
-  // split bag in order); fn is called with a view valid for the call only.
+  // The messages of the given topics (all when empty) as stored: MCAP in file order (rosbag2
+  // writes them as received), .db3 by timestamp; the files of a split bag in natural name order
+  // (_2 before _10). fn is called with a view valid for the call only.
   void read(const std::vector<std::string>& topics,
             const std::function<void(const Ros2Message&)>& fn) const;
 
