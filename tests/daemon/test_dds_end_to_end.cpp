@@ -91,6 +91,28 @@ static void checkDaemonEqualsRun(const std::string& dir, const std::string& offl
   CHECK(daemon.log().find("0 dropped, 0 rejected") != std::string::npos);
 }
 
+// A simulated 8 s VLP-16 bag, stliod on its own domain with `extra` config lines, and a count
+// of the labels it publishes.
+struct LiveDaemon {
+  LiveDaemon(const std::string& name, int domain_id, const std::string& extra = "")
+      : domain(domain_id),
+        dir(caseDir(name)),
+        bag(run::test::simulate(dir, "vlp16", 8.0)),
+        sensor(run::test::sensorConfig("vlp16")),
+        daemon({STLIO_DAEMON_PROGRAM, "--config",
+                stlio::test::writeDaemonConfig(dir, sensor, domain, extra)},
+               dir + "/stliod.log"),
+        participant(static_cast<uint32_t>(domain)),
+        labels(participant, "rt/stlio/labels", dds::reliableQos(),
+               [this](dds::ScanLabelsMessage&&) { ++scans; }) {}
+  int domain;
+  std::string dir, bag, sensor;
+  BackgroundProcess daemon;
+  dds::Participant participant;
+  std::atomic<int> scans{0};
+  dds::Reader<dds::ScanLabelsMessage> labels;
+};
+
 TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and map") {
   const std::string dir = caseDir("same_as_run");
   const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
@@ -209,16 +231,11 @@ TEST_CASE("a late subscriber rebuilds the map from a snapshot and the deltas aft
 }
 
 TEST_CASE("killing the replay mid-run and restarting it ends cleanly") {
-  const int domain = 63;
-  const std::string dir = caseDir("replay_restart");
-  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
-  const std::string sensor = run::test::sensorConfig("vlp16");
-  const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain);
-  BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
-  dds::Participant participant(static_cast<uint32_t>(domain));
-  std::atomic<int> scans{0};
-  dds::Reader<dds::ScanLabelsMessage> labels(participant, "rt/stlio/labels", dds::reliableQos(),
-                                             [&](dds::ScanLabelsMessage&&) { ++scans; });
+  LiveDaemon live("replay_restart", 63);
+  const std::string &dir = live.dir, &bag = live.bag;
+  const int domain = live.domain;
+  BackgroundProcess& daemon = live.daemon;
+  std::atomic<int>& scans = live.scans;
   {
     BackgroundProcess first(replayArgs(bag, domain), dir + "/replay1.log");
     REQUIRE(waitUntil([&] { return scans.load() >= 30; }, 30));
@@ -244,16 +261,11 @@ TEST_CASE("killing the replay mid-run and restarting it ends cleanly") {
 }
 
 TEST_CASE("a recorder started mid-run writes the rest, with the daemon's whole map") {
-  const int domain = 70;
-  const std::string dir = caseDir("late_recorder");
-  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
-  const std::string sensor = run::test::sensorConfig("vlp16");
-  const std::string config = stlio::test::writeDaemonConfig(dir, sensor, domain);
-  BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
-  dds::Participant participant(static_cast<uint32_t>(domain));
-  std::atomic<int> scans{0};
-  dds::Reader<dds::ScanLabelsMessage> labels(participant, "rt/stlio/labels", dds::reliableQos(),
-                                             [&](dds::ScanLabelsMessage&&) { ++scans; });
+  LiveDaemon live("late_recorder", 70);
+  const std::string &dir = live.dir, &bag = live.bag, &sensor = live.sensor;
+  const int domain = live.domain;
+  BackgroundProcess& daemon = live.daemon;
+  std::atomic<int>& scans = live.scans;
   BackgroundProcess replay(replayArgs(bag, domain), dir + "/replay.log");
   REQUIRE(waitUntil([&] { return scans.load() >= 30; }, 30));
   BackgroundProcess recorder({STLIO_RECORD_PROGRAM, "--out", dir + "/rec", "--config", sensor,
