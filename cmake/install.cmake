@@ -17,6 +17,9 @@ install(DIRECTORY config/sensors DESTINATION ${STLIO_CONFIG_DESTINATION}
         FILES_MATCHING PATTERN "*.yaml")
 install(FILES config/sensors/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/sensors)
 install(FILES config/stliod.yaml config/cyclonedds.xml DESTINATION ${STLIO_CONFIG_DESTINATION})
+install(DIRECTORY config/drivers DESTINATION ${STLIO_CONFIG_DESTINATION}
+        FILES_MATCHING PATTERN "*.yaml")
+install(FILES docs/first-run.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY config/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/stlio)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES daemon/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/daemon)
@@ -45,7 +48,8 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 # The files in /etc/stlio are the admin's once installed: dpkg keeps their edits on upgrade.
 if(STLIO_CONFIG_DESTINATION STREQUAL "/etc/stlio")
-  file(GLOB STLIO_SENSOR_CONFIGS RELATIVE ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/config/sensors/*.yaml)
+  file(GLOB STLIO_SENSOR_CONFIGS RELATIVE ${PROJECT_SOURCE_DIR}/config
+       ${PROJECT_SOURCE_DIR}/config/sensors/*.yaml ${PROJECT_SOURCE_DIR}/config/drivers/*.yaml)
   set(STLIO_CONFFILES "/etc/stlio/stliod.yaml\n/etc/stlio/cyclonedds.xml\n")
   foreach(f ${STLIO_SENSOR_CONFIGS})
     string(APPEND STLIO_CONFFILES "/etc/stlio/${f}\n")

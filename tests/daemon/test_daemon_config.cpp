@@ -79,3 +79,24 @@ TEST_CASE("daemon config errors name the key") {
   CHECK_THROWS_WITH(daemon::loadDaemonConfig(writeConfig("list.yaml", "- a\n- b\n")),
                     Contains("map"));
 }
+
+TEST_CASE("every driver config of config/drivers loads, with its points type and topics") {
+  const fs::path dir = fs::path(STLIO_SOURCE_DIR) / "config/drivers";
+  int count = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    INFO(e.path().string());
+    const daemon::DaemonConfig c = daemon::loadDaemonConfig(e.path().string());
+    CHECK(c.dds.topics.points.rfind("rt/", 0) == 0);
+    CHECK(c.dds.topics.imu.rfind("rt/", 0) == 0);
+    CHECK_FALSE(c.dds.input_reliable);  // drivers publish BEST_EFFORT
+    if (e.path().filename().string().rfind("livox", 0) == 0) {
+      CHECK(c.dds.points_type != dds::PointsType::kPointCloud2);
+      CHECK(c.sensor.input.accel_unit == AccelUnit::kStandardGravity);
+    } else {
+      CHECK(c.dds.points_type == dds::PointsType::kPointCloud2);
+    }
+    ++count;
+  }
+  CHECK(count == 5);
+}

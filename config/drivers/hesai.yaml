@@ -1,0 +1,13 @@
+# stliod for Hesai (HesaiLidar_ROS_2.0): clouds on /lidar_points with a per-point float64 absolute
+# timestamp; the IMU is your own (here /imu/data).
+# The topic names are the driver's defaults: check them with `ros2 topic list` (a ROS topic /x is
+# the DDS topic rt/x) and set the extrinsic in the sensor YAML (docs/first-run.md).
+sensor: ../sensors/hesai-xt32.yaml
+dds:
+  domain: 0                     # your ROS_DOMAIN_ID
+  input_reliability: best_effort
+  points_type: pointcloud2
+  topics:
+    imu: rt/imu/data
+    points: rt/lidar_points
+state_dir: ""                   # the systemd unit passes --state-dir /var/lib/stlio

@@ -1,0 +1,49 @@
+# Hesai XT32 (HesaiLidar_ROS_2.0): 32 beams, 10 Hz, per-point `timestamp` (float64 absolute s).
+# A starting point for Hesai spinning sensors: not measured on a real unit; set the extrinsic.
+# Noise and map values as for the HDL-32E (a 32-beam spinning sensor of the same class).
+# Every key is documented in config/sensors/README.md; keys left out take the defaults there.
+name: hesai-xt32
+description: Hesai XT32, 32 beams (HesaiLidar_ROS_2.0 driver)
+input:
+  imu_topic: ""       # empty: the bag's only sensor_msgs/Imu topic (driver default: /imu/data)
+  points_topic: ""    # empty: the bag's only point-cloud topic (driver default: /lidar_points)
+  time_convention: timestamp
+  stamp_position: start
+  imu_accel_unit: m/s^2
+  sweep_period: 0.1   # s; used by time_convention azimuth only
+  rotation: clockwise # used by time_convention azimuth only
+output:
+  odom_frame: odom
+  child_frame: base_link
+extrinsic:            # LiDAR pose in the IMU (body) frame
+  translation: [0.05, 0.0, 0.12]
+  rpy_deg: [0.0, 0.0, 0.0]
+preprocess:
+  min_range: 0.5
+  max_range: 80.0
+  downsample_voxel: 0.5
+lidar_noise:
+  range_sigma: 0.02
+  bearing_sigma_deg: 0.1
+imu_noise:
+  gyro_noise: 1.0e-3
+  accel_noise: 1.0e-2
+  gyro_bias_walk: 1.0e-4
+  accel_bias_walk: 1.0e-3
+imu_init:
+  window: 1.0
+  max_gyro_std: 0.02
+  max_accel_std: 0.15
+registration:
+  max_iterations: 5
+  convergence_rotation: 1.0e-4
+  convergence_translation: 1.0e-3
+  min_matches: 20
+map:
+  voxel_size: 1.0
+  max_layer: 3
+  min_points_to_fit: 5
+  planarity_threshold: 0.0025
+  max_points_per_plane: 1000
+  max_voxels: 50000
+  sigma_gate: 3.0
