@@ -3,7 +3,7 @@
 # ConfigurationDirectory looks); `cpack -G DEB` in BUILD makes a Debian package of the same.
 include(GNUInstallDirs)
 
-install(TARGETS stliod stlio-replay stlio-record stlio-run stlio-eval stlio-sim
+install(TARGETS stliod stlio-replay stlio-record stlio-run stlio-eval stlio-sim stlio-deadreckon
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stlio/idl
         FILES_MATCHING PATTERN "*.idl")

@@ -20,6 +20,8 @@ packages=(
   gnuplot-nox
   # the systemd unit's check (systemd-analyze verify) and the Debian package (dpkg-shlibdeps)
   systemd dpkg-dev
+  # the docs' pictures (tools/docs/pictures.sh)
+  graphviz
 )
 
 # One dpkg-query for all packages keeps the already-installed case fast.

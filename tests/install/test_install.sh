@@ -15,6 +15,7 @@ cmake --install "$build" --prefix "$prefix" > "$work/install.log"
 etc="$prefix/etc/stlio"
 for f in "$prefix/bin/stliod" "$prefix/bin/stlio-replay" "$prefix/bin/stlio-record" \
          "$prefix/bin/stlio-run" "$prefix/bin/stlio-eval" "$prefix/bin/stlio-sim" \
+         "$prefix/bin/stlio-deadreckon" "$etc/drivers/ouster.yaml" "$prefix/share/doc/stlio/first-run.md" \
          "$etc/stliod.yaml" "$etc/cyclonedds.xml" "$etc/sensors/vlp16.yaml" \
          "$prefix/share/stlio/idl/stlio_msgs.idl" "$prefix/share/stlio/idl/ros2/sensor_msgs.idl" \
          "$prefix/share/doc/stlio/daemon/README.md" "$prefix/lib/systemd/system/stliod.service"; do

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Renders the pictures of the docs into docs/: the pipeline (docs/pipeline.dot, graphviz), the
-# demo's trajectory plot and a top view of its static map (gnuplot). Runs the demo first when
-# out/demo has no state map. Needs graphviz (apt-get install graphviz) besides the project's setup.
+# trajectory plot and the top view of the static map of a 20 s demo of its own (out/docs-demo,
+# run when absent), so that the README's captions hold. graphviz and gnuplot come with setup.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
-demo=${DEMO_DIR:-$here/out/demo}
-command -v dot > /dev/null || { echo "pictures.sh: needs graphviz (apt-get install graphviz)"; exit 1; }
+demo=$here/out/docs-demo
+bash "$here/tools/setup.sh"
 dot -Tpng -Gdpi=110 "$here/docs/pipeline.dot" -o "$here/docs/pipeline.png"
-if [ ! -f "$demo/state/static_map.pcd" ]; then DURATION=${DURATION:-20} bash "$here/tools/demo.sh" "$demo"; fi
+if [ ! -f "$demo/state/static_map.pcd" ]; then DURATION=20 bash "$here/tools/demo.sh" "$demo"; fi
 cp "$demo/trajectory.png" "$here/docs/trajectory.png"
 # static_map.pcd: binary, fields x y z intensity (float32); every 4th point is plenty for a view.
 python3 - "$demo/state/static_map.pcd" "$demo/static_map_xyz.txt" <<'PY'
