@@ -1,29 +1,17 @@
 #include "stlio/daemon/dds_publisher.hpp"
 
-#include <filesystem>
-
 #include "map_snapshots.hpp"
 #include "stlio/dds/dds_error.hpp"
 #include "stlio/dds/scan_facts.hpp"
-#include "stlio/io/pcd.hpp"
 #include "stlio/run/odometry_output.hpp"
+#include "stlio/run/output_folder.hpp"
+#include "stlio/run/scan_outputs.hpp"
 
 namespace stlio::daemon {
 namespace {
 
 double msSince(SteadyTime t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
-// Writes with `write(temporary path)` then renames over `path`.
-template <class Write>
-void writeAtomically(const std::string& path, const Write& write) {
-  const std::string part = path + ".part";
-  write(part);
-  std::error_code ec;
-  std::filesystem::rename(part, path, ec);
-  if (ec)
-    throw std::runtime_error("cannot rename '" + part + "' to '" + path + "': " + ec.message());
 }
 
 }  // namespace
@@ -92,17 +80,11 @@ void DdsPublisher::onStatus(const dds::StatusMessage& status) {
 
 void DdsPublisher::writeStateFiles(const std::string& dir) {
   map_->stop();
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create the state folder '" + dir + "': " + ec.message());
-  const MapSnapshot snap = map_->map();
-  std::vector<io::PcdPoint> points(snap.points.size());
-  for (size_t i = 0; i < points.size(); ++i)
-    points[i] = {snap.points[i].x(), snap.points[i].y(), snap.points[i].z(), 0.f};
-  writeAtomically(dir + "/static_map.pcd",
-                  [&](const std::string& path) { io::writePcd(path, points); });
-  writeAtomically(dir + "/trajectory.tum",
-                  [&](const std::string& path) { io::writeTum(path, trajectory_); });
+  // The runner's output folder: .part files renamed only when all are complete.
+  run::OutputFolder folder(dir);
+  run::writeMapPcd(folder.partPath("static_map.pcd"), map_->map());
+  io::writeTum(folder.partPath("trajectory.tum"), trajectory_);
+  folder.commit();
 }
 
 }  // namespace stlio::daemon

@@ -11,6 +11,7 @@
 #include "latency_window.hpp"
 #include "stlio/dds/scan_facts.hpp"
 #include "stlio/io/imu_convert.hpp"
+#include "stlio/run/label_cloud.hpp"
 
 namespace stlio::daemon {
 namespace {
@@ -41,17 +42,6 @@ struct DecodedScan {
   ScanOutput output;         // everything but the result
   std::optional<Scan> scan;  // empty: not decoded
 };
-
-// Input points of a cloud, also when its layout is unreadable (then width x height when the data
-// could hold them at one byte each, else 0): the length of its labels.
-uint32_t inputPointCount(const io::PointCloud2Message& m) {
-  const uint64_t count = uint64_t{m.width} * m.height;
-  return count <= m.data.size() ? static_cast<uint32_t>(count) : 0u;
-}
-
-uint32_t inputPointCount(const io::LivoxCustomMessage& m) {
-  return static_cast<uint32_t>(m.points.size());
-}
 
 bool finite(const io::ImuMessage& m) {
   return std::isfinite(m.angular_velocity.sum()) && std::isfinite(m.linear_acceleration.sum());
@@ -97,7 +87,7 @@ struct Pipeline::Impl {
     d.output.header = raw.header();
     d.output.scan_index = raw.index;
     d.output.input_points =
-        std::visit([](const auto& m) { return inputPointCount(m); }, raw.message);
+        std::visit([](const auto& m) { return run::inputPointCount(m); }, raw.message);
     d.output.arrival = raw.arrival;
     try {
       // A stamp that does not advance (a restarted recording, a duplicate) would send the

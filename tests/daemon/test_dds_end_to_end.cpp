@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "../dds/dds_test_helpers.hpp"
+#include "../dds/ros2_bag_writer.hpp"
 #include "../eval/run_program.hpp"
 #include "../run/run_test_data.hpp"
 #include "background_process.hpp"
@@ -122,10 +123,8 @@ TEST_CASE("replay -> stliod -> record gives stlio-run's trajectory, labels and m
 
   // outputs.mcap, read by an independent implementation (@mcap/core with CRC checks, CDR by
   // @foxglove/rosmsg2-serialization from the file's own schemas), holds the same scans.
-  const auto summary = runProgram(
-      {"/usr/bin/node", std::string(STLIO_SOURCE_DIR) + "/tests/fixtures/ros2bag/mcap_summary.js",
-       dir + "/rec/outputs.mcap"},
-      dir);
+  const auto summary =
+      stlio::test::runRos2Tool("mcap_summary.js", {dir + "/rec/outputs.mcap"}, dir);
   INFO(summary.err);
   REQUIRE(summary.exit_code == 0);
   const nlohmann::json topics = nlohmann::json::parse(summary.out);
@@ -170,12 +169,7 @@ TEST_CASE("ROS 2 bags from an independent writer replay into stliod as their ROS
   runOffline(dir, bag, sensor);
   // The same recording as MCAP (zstd, lz4, uncompressed chunks) and sqlite3, written by
   // @mcap/core / better-sqlite3 with CDR from @foxglove/rosmsg2-serialization.
-  const auto convert = runProgram(
-      {"/usr/bin/node", std::string(STLIO_SOURCE_DIR) + "/tests/fixtures/ros2bag/ros1_to_ros2.js",
-       bag, dir + "/ros2"},
-      dir);
-  INFO(convert.err);
-  REQUIRE(convert.exit_code == 0);
+  stlio::test::writeRos2Bags(dir, bag);
   for (const char* kind : {"-zstd.mcap", "-lz4.mcap", "-none.mcap", ".db3"}) {
     const std::string file = dir + "/ros2" + kind;
     INFO(file);

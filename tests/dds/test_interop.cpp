@@ -12,9 +12,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../eval/run_program.hpp"
 #include "dds_test_helpers.hpp"
 #include "nav_msgs.h"
+#include "ros2_bag_writer.hpp"
 #include "stlio/dds/cdr.hpp"
 #include "stlio/dds/endpoint.hpp"
 #include "stlio/run/odometry_output.hpp"
@@ -24,8 +24,6 @@ using namespace stlio;
 using stlio::test::waitUntil;
 
 namespace {
-
-const std::string kTool = std::string(STLIO_SOURCE_DIR) + "/tests/fixtures/ros2bag/cdr_tool.js";
 
 // The CDR of one sample as a subscriber receives it: taken raw (no deserialisation).
 std::vector<uint8_t> takeRawCdr(dds_entity_t reader) {
@@ -110,8 +108,8 @@ TEST_CASE("our odometry on the wire is ROS 2's nav_msgs/Odometry, byte for byte"
   writeFile(dir + "/ours.cdr", wire);
 
   // The independent decoder reads our bytes as the values we sent.
-  const auto decoded = eval::test::runProgram(
-      {"/usr/bin/node", kTool, "decode", "nav_msgs/msg/Odometry", dir + "/ours.cdr"}, dir);
+  const auto decoded =
+      test::runRos2Tool("cdr_tool.js", {"decode", "nav_msgs/msg/Odometry", dir + "/ours.cdr"}, dir);
   INFO(decoded.err);
   REQUIRE(decoded.exit_code == 0);
   const nlohmann::json got = nlohmann::json::parse(decoded.out);
@@ -120,10 +118,9 @@ TEST_CASE("our odometry on the wire is ROS 2's nav_msgs/Odometry, byte for byte"
 
   // The independent encoder writes the very same bytes for those values.
   std::ofstream(dir + "/values.json") << want.dump();
-  const auto encoded =
-      eval::test::runProgram({"/usr/bin/node", kTool, "encode", "nav_msgs/msg/Odometry",
-                              dir + "/values.json", dir + "/theirs.cdr"},
-                             dir);
+  const auto encoded = test::runRos2Tool(
+      "cdr_tool.js", {"encode", "nav_msgs/msg/Odometry", dir + "/values.json", dir + "/theirs.cdr"},
+      dir);
   INFO(encoded.err);
   REQUIRE(encoded.exit_code == 0);
   const std::vector<uint8_t> theirs = readFile(dir + "/theirs.cdr");

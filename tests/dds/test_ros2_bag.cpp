@@ -6,8 +6,8 @@
 #include <fstream>
 #include <map>
 
-#include "../eval/run_program.hpp"
 #include "../run/run_test_data.hpp"
+#include "ros2_bag_writer.hpp"
 #include "stlio/dds/cdr.hpp"
 #include "stlio/dds/dds_error.hpp"
 #include "stlio/io/bag.hpp"
@@ -39,25 +39,12 @@ Ros1Data readRos1(const std::string& bag) {
   return d;
 }
 
-// The simulated bag converted once per test binary run into DIR/ros2-{none,zstd,lz4}.mcap and
-// DIR/ros2.db3 by the independent writer.
-std::string convert(const std::string& dir, const std::string& ros1_bag) {
-  const std::string prefix = dir + "/ros2";
-  const auto r = eval::test::runProgram(
-      {"/usr/bin/node", std::string(STLIO_SOURCE_DIR) + "/tests/fixtures/ros2bag/ros1_to_ros2.js",
-       ros1_bag, prefix},
-      dir);
-  INFO(r.err);
-  REQUIRE(r.exit_code == 0);
-  return prefix;
-}
-
 }  // namespace
 
 TEST_CASE("ROS 2 bags from an independent writer read back as the ROS 1 bag they came from") {
   const std::string dir = std::string(STLIO_TEST_DATA_DIR) + "/ros2_bags";
   const std::string ros1 = run::test::simulate(dir, "vlp16", 3.0);
-  const std::string prefix = convert(dir, ros1);
+  const std::string prefix = test::writeRos2Bags(dir, ros1);
   const Ros1Data expected = readRos1(ros1);
   REQUIRE(expected.clouds.size() >= 25);
   REQUIRE(expected.imu.size() >= 500);

@@ -61,6 +61,7 @@ class Replayer {
     return o.reliable ? dds::reliableQos(1000) : dds::sensorDataQos();
   }
 
+  // Within --start / --duration of the recording's first message (the earliest seen so far).
   bool inWindow(int64_t receive_ns) {
     if (first_ns_ == kUnset || receive_ns < first_ns_) first_ns_ = receive_ns;
     const double t = (receive_ns - first_ns_) * 1e-9;
@@ -97,10 +98,7 @@ class Replayer {
   void publishImuUntil(int64_t receive_ns) {
     while (!imu_queue_.empty() && imu_queue_.front().receive_ns <= receive_ns) {
       const TimedImu& m = imu_queue_.front();
-      const double t = (m.receive_ns - first_ns_) * 1e-9;
-      const bool in =
-          t >= options_.start && (options_.duration < 0 || t <= options_.start + options_.duration);
-      if (in) {
+      if (inWindow(m.receive_ns)) {
         paceTo(m.receive_ns);
         imu_.write(m.message);
         ++counts_.imu;

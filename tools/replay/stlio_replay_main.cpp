@@ -9,8 +9,7 @@
 int main(int argc, char** argv) {
   stlio::replay::ReplayOptions o;
   CLI::App app{"stlio-replay: publish a recording's IMU and point clouds on DDS"};
-  app.add_option("bag", o.bag, "ROS 1 bag, ROS 2 bag (.mcap, .db3) or rosbag2 folder")
-      ->required();
+  app.add_option("bag", o.bag, "ROS 1 bag, ROS 2 bag (.mcap, .db3) or rosbag2 folder")->required();
   app.add_option("--imu-topic", o.imu_topic, "bag IMU topic (default: the only one)");
   app.add_option("--points-topic", o.points_topic, "bag point-cloud topic (default: the only one)");
   app.add_option("--imu-out", o.imu_out, "DDS topic for the IMU")->capture_default_str();

@@ -39,8 +39,9 @@ io::PointCloud2Message labelCloudFrom(const io::PointCloud2Message& input) {
   } catch (const io::DecodeError&) {
     // Unreadable layout: the point count is still width x height if the data could hold it
     // (at least one byte per point), else nothing trustworthy is left but the header.
-    const uint64_t count = uint64_t{input.width} * input.height;
-    if (count > input.data.size()) return emptyLabelCloud(input.header, 0, 1);
+    const uint32_t count = inputPointCount(input);
+    if (count == 0 && uint64_t{input.width} * input.height != 0)
+      return emptyLabelCloud(input.header, 0, 1);
     io::PointCloud2Message out = emptyLabelCloud(input.header, input.width, input.height);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (size_t i = 0; i < count; ++i) setXyz(out, i, nan, nan, nan);
@@ -65,6 +66,15 @@ io::PointCloud2Message labelCloudFrom(const io::LivoxCustomMessage& input) {
     setXyz(out, i, p.x, p.y, p.z);
   }
   return out;
+}
+
+uint32_t inputPointCount(const io::PointCloud2Message& input) {
+  const uint64_t count = uint64_t{input.width} * input.height;
+  return count <= input.data.size() ? static_cast<uint32_t>(count) : 0u;
+}
+
+uint32_t inputPointCount(const io::LivoxCustomMessage& input) {
+  return static_cast<uint32_t>(input.points.size());
 }
 
 uint32_t labelPointCount(const io::PointCloud2Message& label_cloud) {

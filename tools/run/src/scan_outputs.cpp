@@ -111,11 +111,15 @@ void ScanOutputs::writeStaticMap(const StaticMap& map) {
   writeStaticMap(map.snapshot(), map.refusedPoints());
 }
 
-void ScanOutputs::writeStaticMap(const MapSnapshot& saved, size_t refused_points) {
-  std::vector<io::PcdPoint> points(saved.points.size());
+void writeMapPcd(const std::string& path, const MapSnapshot& map) {
+  std::vector<io::PcdPoint> points(map.points.size());
   for (size_t i = 0; i < points.size(); ++i)
-    points[i] = {saved.points[i].x(), saved.points[i].y(), saved.points[i].z(), 0.f};
-  io::writePcd(map_path_, points);
+    points[i] = {map.points[i].x(), map.points[i].y(), map.points[i].z(), 0.f};
+  io::writePcd(path, points);
+}
+
+void ScanOutputs::writeStaticMap(const MapSnapshot& saved, size_t refused_points) {
+  writeMapPcd(map_path_, saved);
   StaticMapSummary& m = summary_.static_map;
   m.written = true;
   m.points = saved.points.size();

@@ -25,8 +25,9 @@ class DdsPublisher : public ScanSink {
   void onScan(const ScanOutput& output, SteadyTime now) override;
   void onStatus(const dds::StatusMessage& status) override;
 
-  // After the pipeline stopped: the state folder's files, each written to a temporary name and
-  // renamed, so a reader never sees half a file. Throws std::runtime_error naming the file.
+  // After the pipeline stopped: the state folder's files, written as stlio-run writes its
+  // folder (temporary names renamed once all are complete), so a reader never sees half a
+  // file. Throws std::runtime_error naming the folder or file.
   void writeStateFiles(const std::string& dir);
   uint64_t writeFailures() const { return write_failures_; }
   const std::string& lastWriteError() const { return last_write_error_; }

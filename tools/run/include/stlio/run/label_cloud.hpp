@@ -21,6 +21,11 @@ io::PointCloud2Message labelCloudFrom(const io::PointCloud2Message& input);
 io::PointCloud2Message labelCloudFrom(const io::LivoxCustomMessage& input);
 
 uint32_t labelPointCount(const io::PointCloud2Message& label_cloud);
+// The points of an input cloud as its labels count them: width x height, or 0 when the data could
+// not hold that many at one byte each (a layout whose sizes lie). The daemon's labels and the
+// label clouds built here agree on it.
+uint32_t inputPointCount(const io::PointCloud2Message& input);
+uint32_t inputPointCount(const io::LivoxCustomMessage& input);
 
 // labels: one per point (ScanResult::labels). Returns false (and writes FILTERED everywhere)
 // when the count does not match the cloud's.

@@ -22,6 +22,9 @@ namespace stlio::run {
 inline constexpr const char* kLabelsTopic = "/stlio/labels";
 inline constexpr const char* kOdometryTopic = "/stlio/odometry";
 
+// static_map.pcd: the map's points (binary PCD, intensity 0), in the snapshot's order.
+void writeMapPcd(const std::string& path, const MapSnapshot& map);
+
 class ScanOutputs {
  public:
   // Counters and label counts go to `summary`, which must outlive this object.
