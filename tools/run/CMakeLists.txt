@@ -1,6 +1,7 @@
 # stlio_run: the offline runner's edge logic (sensor config YAML, topic selection, the output
 # folder); stlio-run: its command line. The estimator itself is stlio_core.
 find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_library(stlio_run STATIC
@@ -28,4 +29,4 @@ target_link_libraries(stlio_run
   PRIVATE nlohmann_json::nlohmann_json stlio_warnings)
 
 add_executable(stlio-run stlio_run_main.cpp)
-target_link_libraries(stlio-run PRIVATE stlio_run CLI11::CLI11 stlio_warnings)
+target_link_libraries(stlio-run PRIVATE stlio_run CLI11::CLI11 TBB::tbb stlio_warnings)

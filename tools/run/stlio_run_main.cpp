@@ -4,6 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
+
+#include <tbb/global_control.h>
 
 #include "stlio/run/runner.hpp"
 
@@ -70,6 +73,12 @@ int main(int argc, char** argv) {
                  "s between benchmark frames (frame i is stamped 1 + i x period s)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  int threads = 0;
+  app.add_option("--threads", threads,
+                 "worker threads of the estimator (TBB); 0 = one per core. The output does not "
+                 "depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--quiet,-q", quiet,
                "no progress bar, no notes and no closing line; warnings and errors still go to "
                "stderr (the bar is drawn only when stderr is a terminal)");
@@ -80,6 +89,9 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : kUsage;
   }
   options.quiet = quiet;
+  // Caps every TBB parallel loop of the estimator for the whole run.
+  std::optional<tbb::global_control> thread_cap;
+  if (threads > 0) thread_cap.emplace(tbb::global_control::max_allowed_parallelism, threads);
   options.progress = !quiet && ::isatty(STDERR_FILENO) == 1;
   options.log = &std::cerr;
 
