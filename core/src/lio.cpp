@@ -1,5 +1,7 @@
 #include "stlio/core/lio.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 
 #include "scan_mapping.hpp"
@@ -137,7 +139,28 @@ struct Lio::Impl {
     return out;
   }
 
+  // After convergence: the long-term map M_v gets the points fit for it, M_t the whole scan.
+  void updateRegistrationMaps(const std::vector<RegistrationPoint>& reg) {
+    const std::vector<PointWithCov> world = worldPoints(reg);
+    const DynamicConfig& dyn = config.dynamic;
+    if (dyn.mode == DynamicMode::kOff) {
+      map.insert(world);
+      return;
+    }
+    const std::vector<Stability>& st = detector.stability();
+    std::vector<PointWithCov> keep;
+    keep.reserve(world.size());
+    for (size_t i = 0; i < world.size(); ++i)
+      if (st[i] == Stability::kStable || (st[i] == Stability::kUnreliable && dyn.map_unreliable))
+        keep.push_back(world[i]);
+    map.insert(keep);
+    std::vector<Eigen::Vector3d> world_points(world.size());
+    for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
+    detector.commit(world_points);
+  }
+
   ScanResult process(const Scan& scan) {
+    const auto start = Clock::now();
     ScanResult result;
     result.header_stamp_ns = scan.header_stamp_ns;
     result.time = scan.end_time;
@@ -230,26 +253,18 @@ struct Lio::Impl {
     result.times.stability = stability_ms;
     if (dynamic) result.stability = detector.counts();
 
-    t0 = Clock::now();
-    const std::vector<PointWithCov> world = worldPoints(reg);
-    if (!dynamic) {
-      map.insert(world);
-    } else {
-      const std::vector<Stability>& st = detector.stability();
-      std::vector<PointWithCov> keep;
-      keep.reserve(world.size());
-      for (size_t i = 0; i < world.size(); ++i)
-        if (st[i] == Stability::kStable || (st[i] == Stability::kUnreliable && dyn.map_unreliable))
-          keep.push_back(world[i]);
-      map.insert(keep);
-      std::vector<Eigen::Vector3d> world_points(world.size());
-      for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;
-      detector.commit(world_points);
-    }
-    result.times.map_update = msSince(t0);
-
-    mapScan(mapping, scan, pose, body, ds, config.downsample_voxel,
-            dynamic ? &detector.stability() : nullptr, result);
+    // M_v and M_t on one side, the labels, SCC and static map on the other: they read the same
+    // final pose and stability and write disjoint state, so they run concurrently.
+    tbb::parallel_invoke(
+        [&] {
+          const auto t = Clock::now();
+          updateRegistrationMaps(reg);
+          result.times.map_update = msSince(t);
+        },
+        [&] {
+          mapScan(mapping, scan, pose, body, ds, config.downsample_voxel,
+                  dynamic ? &detector.stability() : nullptr, result);
+        });
     result.has_pose = true;
     result.world_T_body = pose;
     result.velocity = state.velocity;
@@ -258,6 +273,7 @@ struct Lio::Impl {
     Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
     J.topLeftCorner<3, 3>() = state.rotation;
     result.pose_cov = J * state.cov.topLeftCorner<6, 6>() * J.transpose();
+    result.times.total = msSince(start);
     return result;
   }
 };

@@ -1,5 +1,7 @@
 #include "stlio/core/posed_mapping.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 
 #include "scan_mapping.hpp"
@@ -18,6 +20,7 @@ struct PosedMapping::Impl {
   explicit Impl(const LioConfig& c) : config(c), detector(c.dynamic), mapping(c.mapping) {}
 
   ScanResult process(const Scan& scan, const PoseTrack& track) {
+    const auto start = Clock::now();
     ScanResult result;
     result.header_stamp_ns = scan.header_stamp_ns;
     result.time = scan.end_time;
@@ -66,18 +69,25 @@ struct PosedMapping::Impl {
       detector.classify(*end_pose);
       result.stability = detector.counts();
       result.times.stability = msSince(t0);
-      t0 = Clock::now();
-      std::vector<Eigen::Vector3d> world(ds.kept.size());
-      for (size_t k = 0; k < ds.kept.size(); ++k) world[k] = *end_pose * body[ds.kept[k]];
-      detector.commit(world);
-      result.times.map_update = msSince(t0);
     }
-
-    mapScan(mapping, scan, *end_pose, body, ds, config.downsample_voxel,
-            dynamic ? &detector.stability() : nullptr, result);
+    // M_t and the map-building stage write disjoint state: concurrently, as in Lio.
+    tbb::parallel_invoke(
+        [&] {
+          if (!dynamic) return;
+          const auto t = Clock::now();
+          std::vector<Eigen::Vector3d> world(ds.kept.size());
+          for (size_t k = 0; k < ds.kept.size(); ++k) world[k] = *end_pose * body[ds.kept[k]];
+          detector.commit(world);
+          result.times.map_update = msSince(t);
+        },
+        [&] {
+          mapScan(mapping, scan, *end_pose, body, ds, config.downsample_voxel,
+                  dynamic ? &detector.stability() : nullptr, result);
+        });
     result.has_pose = true;
     result.world_T_body = *end_pose;
     result.pose_cov.setZero();  // given, not estimated
+    result.times.total = msSince(start);
     return result;
   }
 };

@@ -1,12 +1,51 @@
 #include "stlio/core/spatio_temporal_normal.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 namespace stlio {
 namespace {
+
+// Cholesky factor of a symmetric 4x4 matrix, written out: Eigen's pivoting LDLT spends most of
+// its time on the generality this hot path (one call or two per point and iteration) never needs.
+// False unless the matrix is positive definite (every pivot > 0).
+struct Cholesky4 {
+  double l[4][4] = {};
+  double inverse_diagonal[4] = {};
+
+  bool factor(const Eigen::Matrix4d& a) {
+    for (int j = 0; j < 4; ++j) {
+      double d = a(j, j);
+      for (int k = 0; k < j; ++k) d -= l[j][k] * l[j][k];
+      if (!(d > 0)) return false;  // also NaN
+      l[j][j] = std::sqrt(d);
+      inverse_diagonal[j] = 1.0 / l[j][j];
+      for (int i = j + 1; i < 4; ++i) {
+        double s = a(i, j);
+        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+        l[i][j] = s * inverse_diagonal[j];
+      }
+    }
+    return true;
+  }
+
+  Eigen::Vector4d solve(const Eigen::Vector4d& b) const {  // (L L^T)^-1 b
+    double y[4];
+    for (int i = 0; i < 4; ++i) {
+      double s = b(i);
+      for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
+      y[i] = s * inverse_diagonal[i];
+    }
+    Eigen::Vector4d x;
+    for (int i = 3; i >= 0; --i) {
+      double s = y[i];
+      for (int k = i + 1; k < 4; ++k) s -= l[k][i] * x(k);
+      x(i) = s * inverse_diagonal[i];
+    }
+    return x;
+  }
+};
 
 // The smallest eigenpair of a symmetric positive definite 4x4 matrix by inverse iteration, about
 // three times faster than the full eigensolver this is the hot path of. The answer is certified:
@@ -15,17 +54,15 @@ namespace {
 bool smallestEigenpair(const Eigen::Matrix4d& c, Eigen::Vector4d* vector, double* value) {
   const double scale = c.trace();
   if (!(scale > 0)) return false;
-  const Eigen::LDLT<Eigen::Matrix4d> ldlt(c);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  Cholesky4 factor;
+  if (!factor.factor(c)) return false;
   Eigen::Vector4d x(0.5, 0.5, 0.5, 0.5);
-  for (int k = 0; k < 6; ++k) x = ldlt.solve(x).normalized();
+  for (int k = 0; k < 6; ++k) x = factor.solve(x).normalized();
   const double l = x.dot(c * x);
   const double tol = 1e-9 * scale;
   if ((c * x - l * x).norm() > 1e-8 * scale) return false;
-  const Eigen::LDLT<Eigen::Matrix4d> shifted(c - (l - tol) * Eigen::Matrix4d::Identity());
-  if (shifted.info() != Eigen::Success || !shifted.isPositive()) return false;
-  const Eigen::Vector4d d = shifted.vectorD();
-  if ((d.array() <= 0).any()) return false;
+  Cholesky4 shifted;
+  if (!shifted.factor(c - (l - tol) * Eigen::Matrix4d::Identity())) return false;
   *vector = x;
   *value = l;
   return true;

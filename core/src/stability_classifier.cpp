@@ -35,8 +35,15 @@ void StabilityClassifier::reset(std::vector<Eigen::Vector3d> body_points,
   if (body_points.size() != times.size())
     throw std::invalid_argument("StabilityClassifier: points and times differ in size");
   body_ = std::move(body_points);
-  cache_.assign(body_.size(), PointCache{});
-  for (size_t i = 0; i < times.size(); ++i) cache_[i].moments.query_time = times[i];
+  // Only what is read before a point's first fetch is reset: the rest of a cache (the moments
+  // are 200 bytes a point) is overwritten by that fetch, so it need not be cleared every scan.
+  cache_.resize(body_.size());
+  for (size_t i = 0; i < times.size(); ++i) {
+    PointCache& c = cache_[i];
+    c.fetched = c.coarse = false;
+    c.level = 0;
+    c.moments.query_time = times[i];
+  }
   raw_.assign(body_.size(), Stability::kUnreliable);
   stability_ = raw_;
   if (config_.consensus_cell > 0) consensus_->build(body_, config_.consensus_cell);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "recent_keys.hpp"
 #include "voxel_key.hpp"
 
 namespace stlio {
@@ -37,32 +38,35 @@ bool keyLess(const RegionKey& a, const RegionKey& b) {
   return a.z < b.z;
 }
 
-MapSnapshot snapshotOf(const Regions& regions, uint64_t version, double resolution,
+// `each(visit)` calls visit(key, points) for every region.
+template <class ForEach>
+MapSnapshot snapshotOf(const ForEach& each, uint64_t version, double resolution,
                        double removal_voxel) {
-  std::vector<RegionKey> keys;
-  keys.reserve(regions.size());
+  std::vector<std::pair<RegionKey, const std::vector<Eigen::Vector3f>*>> regions;
   size_t points = 0;
-  for (const auto& [key, region] : regions) {
-    keys.push_back(key);
-    points += region.points.size();
-  }
-  std::sort(keys.begin(), keys.end(), keyLess);
+  each([&](const RegionKey& key, const std::vector<Eigen::Vector3f>& pts) {
+    regions.emplace_back(key, &pts);
+    points += pts.size();
+  });
+  std::sort(regions.begin(), regions.end(),
+            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
   MapSnapshot s;
   s.version = version;
   s.resolution = resolution;
   s.removal_voxel = removal_voxel;
   s.points.reserve(points);
-  for (const RegionKey& k : keys) {
-    const std::vector<Eigen::Vector3f>& pts = regions.find(k)->second.points;
-    s.points.insert(s.points.end(), pts.begin(), pts.end());
-  }
+  for (const auto& [key, pts] : regions) s.points.insert(s.points.end(), pts->begin(), pts->end());
   return s;
 }
 
 }  // namespace
 
+// The map's regions live in a vector (the hash map holds their slot), so a slot stays valid while
+// regions are added and RecentKeys can remember it.
 struct StaticMap::Impl {
-  Regions regions;
+  tsl::robin_map<RegionKey, uint32_t, RegionKeyHash> index;
+  std::vector<Region> slots;
+  std::vector<uint32_t> free_slots;
   uint64_t version = 0;
   size_t points = 0;
   size_t refused = 0;
@@ -97,33 +101,44 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
   for (const Eigen::Vector3d& p : dynamic_points) {
     const std::optional<RegionKey> k = regionOf(p.cast<float>(), m.inverse_region);
     if (!k) continue;
-    const auto it = m.regions.find(*k);
-    if (it == m.regions.end()) continue;
-    m.points -= it->second.points.size();
-    m.regions.erase(it);
+    const auto it = m.index.find(*k);
+    if (it == m.index.end()) continue;
+    Region& gone = m.slots[it->second];
+    m.points -= gone.points.size();
+    gone = Region{};
+    m.free_slots.push_back(it->second);
+    m.index.erase(it);
     delta.removed.push_back(*k);
   }
   const int n = m.cells_per_edge;
-  // Raw points come in scan order, so neighbours mostly share a region: remember the last one.
-  std::optional<RegionKey> last;
-  Region* region = nullptr;
+  RecentKeys<> recent;  // made after the removals: every slot it learns stays valid
   for (const Eigen::Vector3d& p : static_points) {
     const Eigen::Vector3f f = p.cast<float>();
     const std::optional<RegionKey> k = regionOf(f, m.inverse_region);
     if (!k) continue;
-    if (!last || !(*last == *k)) {
-      last = k;
-      auto it = m.regions.find(*k);
-      // At the cap no new region is made: memory stays bounded (its points are refused below).
-      if (it == m.regions.end() && m.points < config_.max_points)
-        it = m.regions.emplace(*k, Region{}).first;
-      // Values move when the map grows: fetched again per region.
-      region = it == m.regions.end() ? nullptr : &it.value();
+    const VoxelKey vk{k->x, k->y, k->z};
+    uint32_t slot = recent.find(vk);
+    if (slot == RecentKeys<>::kNone) {
+      if (const auto it = m.index.find(*k); it != m.index.end()) {
+        slot = it->second;
+      } else if (m.points < config_.max_points) {
+        // At the cap no new region is made: memory stays bounded (its points are refused below).
+        if (m.free_slots.empty()) {
+          slot = static_cast<uint32_t>(m.slots.size());
+          m.slots.emplace_back();
+        } else {
+          slot = m.free_slots.back();
+          m.free_slots.pop_back();
+        }
+        m.index.emplace(*k, slot);
+      }
+      if (slot != RecentKeys<>::kNone) recent.put(vk, slot);
     }
-    if (!region) {
+    if (slot == RecentKeys<>::kNone) {
       ++m.refused;
       continue;
     }
+    Region* region = &m.slots[slot];
     // The cell within the region, from the same float point the replica sees.
     const Eigen::Vector3d local =
         f.cast<double>() * m.inverse_resolution - Eigen::Vector3d(k->x, k->y, k->z) * double(n);
@@ -145,7 +160,11 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
 }
 
 MapSnapshot StaticMap::snapshot() const {
-  return snapshotOf(impl_->regions, impl_->version, config_.resolution, config_.removal_voxel);
+  const Impl& m = *impl_;
+  const auto each = [&](const auto& visit) {
+    for (const auto& [key, slot] : m.index) visit(key, m.slots[slot].points);
+  };
+  return snapshotOf(each, m.version, config_.resolution, config_.removal_voxel);
 }
 uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points; }
@@ -211,7 +230,11 @@ void StaticMapReplica::apply(const MapDelta& delta) {
 }
 
 MapSnapshot StaticMapReplica::snapshot() const {
-  return snapshotOf(impl_->regions, impl_->version, impl_->resolution, impl_->removal_voxel);
+  const Impl& m = *impl_;
+  const auto each = [&](const auto& visit) {
+    for (const auto& [key, region] : m.regions) visit(key, region.points);
+  };
+  return snapshotOf(each, m.version, m.resolution, m.removal_voxel);
 }
 uint64_t StaticMapReplica::version() const { return impl_->version; }
 size_t StaticMapReplica::size() const { return impl_->points; }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "recent_keys.hpp"
 #include "voxel_key.hpp"
 
 namespace stlio {
@@ -40,6 +41,8 @@ struct Share {  // one frame's points in one cell, about (cell centre, frame tim
 // skips the expired ones, compacted now and then instead of shifting the vector every frame.
 struct Cell {
   VoxelKey key;
+  uint64_t pending_frame = UINT64_MAX;  // the frame being inserted has a share here if equal,
+  uint32_t pending_index = 0;           // accumulated at this index of insertFrame's list
   double ref_time = 0;  // time origin of `all`
   Moments all;          // every live share, about (cell centre, ref_time)
   uint64_t frame_bits = 0;
@@ -53,6 +56,11 @@ struct Cell {
       first = 0;
     }
   }
+};
+
+struct Pending {  // insertFrame's share of one cell, before it is filed
+  uint32_t slot = 0;
+  Moments moments;
 };
 
 struct Frame {
@@ -92,6 +100,7 @@ struct TemporalMomentGrid::Impl {
   uint64_t next_id = 0;
   size_t points = 0;
   double inverse_cell = 1.0;
+  std::vector<Pending> pending;  // insertFrame's scratch, kept to spare the allocation
 };
 
 TemporalMomentGrid::TemporalMomentGrid(const TemporalMomentGridConfig& config)
@@ -129,41 +138,56 @@ void TemporalMomentGrid::insertFrame(double frame_time,
   f.id = impl_->next_id++;
   f.time = frame_time;
   const double size = config_.cell_size;
+  // The frame's share of each cell is accumulated in `pending`, in the order the cells are first
+  // touched, and filed into the cells afterwards: a point costs a lookup in `recent` (L1) instead
+  // of three cache misses (index, cell, its shares) in a grid of megabytes.
+  std::vector<Pending>& pending = impl_->pending;
+  pending.clear();
+  RecentKeys<1024> recent;  // key -> index in `pending`
   for (size_t i = 0; i < world_points.size(); ++i) {
     if (!std::isfinite(point_times[i])) continue;
     const std::optional<VoxelKey> key = voxelKeyOf(world_points[i], impl_->inverse_cell);
     if (!key) continue;
-    uint32_t slot;
-    if (const auto it = impl_->index.find(*key); it != impl_->index.end()) {
-      slot = it->second;
-    } else {
-      if (impl_->free_cells.empty()) {
-        slot = static_cast<uint32_t>(impl_->cells.size());
-        impl_->cells.emplace_back();
+    uint32_t at = recent.find(*key);
+    if (at == RecentKeys<1024>::kNone) {
+      uint32_t slot;
+      if (const auto it = impl_->index.find(*key); it != impl_->index.end()) {
+        slot = it->second;
       } else {
-        slot = impl_->free_cells.back();
-        impl_->free_cells.pop_back();
+        if (impl_->free_cells.empty()) {
+          slot = static_cast<uint32_t>(impl_->cells.size());
+          impl_->cells.emplace_back();
+        } else {
+          slot = impl_->free_cells.back();
+          impl_->free_cells.pop_back();
+        }
+        impl_->cells[slot].key = *key;
+        impl_->index.emplace(*key, slot);
       }
-      impl_->cells[slot].key = *key;
-      impl_->index.emplace(*key, slot);
-    }
-    Cell& cell = impl_->cells[slot];
-    if (cell.empty() || cell.shares.back().frame_id != f.id) {
-      cell.shares.push_back(Share{f.id, frame_time, Moments{}});
-      f.cells.push_back(slot);
+      Cell& cell = impl_->cells[slot];
+      if (cell.pending_frame != f.id) {  // first point of this frame in the cell
+        cell.pending_frame = f.id;
+        cell.pending_index = static_cast<uint32_t>(pending.size());
+        pending.push_back(Pending{slot, Moments{}});
+      }
+      at = cell.pending_index;
+      recent.put(*key, at);
     }
     const Eigen::Vector3d centre = (Eigen::Vector3d(key->x, key->y, key->z).array() + 0.5) * size;
     Eigen::Vector4d v;
     v.head<3>() = world_points[i] - centre;
     v(3) = point_times[i] - frame_time;
-    Moments& m = cell.shares.back().moments;
+    Moments& m = pending[at].moments;
     m.count += 1;
     m.sum += v;
     m.outer.noalias() += v * v.transpose();
     ++f.points;
   }
-  for (uint32_t slot : f.cells) {
-    Cell& cell = impl_->cells[slot];
+  f.cells.reserve(pending.size());
+  for (const Pending& p : pending) {
+    Cell& cell = impl_->cells[p.slot];
+    cell.shares.push_back(Share{f.id, frame_time, p.moments});
+    f.cells.push_back(p.slot);
     if (cell.shares.size() - cell.first == 1 || frame_time - cell.ref_time > kRebaseSeconds) {
       rebuild(cell);
       continue;

@@ -251,7 +251,7 @@ struct Pipeline::Impl {
     ++period_scans;
     decode_latency.add(out.decode_ms);
     if (out.result) {
-      estimate_latency.add(out.result->times.total());
+      estimate_latency.add(out.result->times.total);
       last_condition_rotation = out.result->condition_rotation;
       last_condition_position = out.result->condition_position;
       state = dds::trackingState(out.result->state);

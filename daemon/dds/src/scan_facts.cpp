@@ -9,7 +9,7 @@ namespace {
   X(undistort_ms, times.undistort)                                                                \
   X(downsample_ms, times.downsample)                                                              \
   X(stability_ms, times.stability) X(registration_ms, times.registration)                         \
-      X(map_update_ms, times.map_update) X(mapping_ms, times.mapping) X(                          \
+      X(map_update_ms, times.map_update) X(mapping_ms, times.mapping) X(total_ms, times.total) X(                          \
           downsampled_points, downsampled_points) X(matched_points, matched_points)               \
           X(iterations, iterations) X(degeneracy_rotation, degeneracy_rotation) X(                \
               degeneracy_position, degeneracy_position) X(condition_rotation, condition_rotation) \

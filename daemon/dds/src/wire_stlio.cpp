@@ -11,7 +11,7 @@ namespace {
   X(pose_time)                                                                                     \
   X(propagate_ms)                                                                                  \
   X(undistort_ms)                                                                                  \
-  X(downsample_ms) X(stability_ms) X(registration_ms) X(map_update_ms) X(mapping_ms) X(decode_ms)  \
+  X(downsample_ms) X(stability_ms) X(registration_ms) X(map_update_ms) X(mapping_ms) X(total_ms) X(decode_ms) \
       X(latency_ms) X(downsampled_points) X(matched_points) X(iterations) X(degeneracy_rotation)   \
           X(degeneracy_position) X(condition_rotation) X(condition_position) X(stable) X(unstable) \
               X(unreliable) X(searches) X(fits) X(clusters) X(dynamic_clusters)                    \

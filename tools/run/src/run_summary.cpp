@@ -39,7 +39,7 @@ void StageSamples::add(const StageTimes& t) {
   registration.push_back(t.registration);
   map_update.push_back(t.map_update);
   mapping.push_back(t.mapping);
-  total.push_back(t.total());
+  total.push_back(t.total);
 }
 
 double percentile(std::vector<double> values, double p) {

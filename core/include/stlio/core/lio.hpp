@@ -54,9 +54,9 @@ struct StageTimes {  // wall-clock ms per stage of one scan
   double registration = 0;  // IEKF without the classification
   double map_update = 0;    // M_v and M_t
   double mapping = 0;       // labels to raw points, spatial consistency check, M_scc, static map
-  double total() const {
-    return propagate + undistort + downsample + stability + registration + map_update + mapping;
-  }
+  // The whole scan, measured: map_update and mapping run concurrently, so this is less than
+  // the sum of the stages.
+  double total = 0;
 };
 
 struct ScanResult {

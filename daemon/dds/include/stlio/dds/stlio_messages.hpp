@@ -12,7 +12,7 @@ namespace stlio::dds {
 struct ScanFacts {
   double pose_time = 0;
   double propagate_ms = 0, undistort_ms = 0, downsample_ms = 0, stability_ms = 0,
-         registration_ms = 0, map_update_ms = 0, mapping_ms = 0;
+         registration_ms = 0, map_update_ms = 0, mapping_ms = 0, total_ms = 0;
   double decode_ms = 0, latency_ms = 0;
   uint32_t downsampled_points = 0, matched_points = 0, iterations = 0;
   double degeneracy_rotation = 0, degeneracy_position = 0;
