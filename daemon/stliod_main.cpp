@@ -14,6 +14,7 @@
 #include "stlio/daemon/dds_publisher.hpp"
 #include "stlio/daemon/pipeline.hpp"
 #include "stlio/dds/endpoint.hpp"
+#include "stlio/run/malloc_tuning.hpp"
 
 namespace {
 
@@ -122,6 +123,7 @@ int serve(const std::string& config_path, daemon::DaemonConfig config) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  stlio::run::keepFreedMemoryForReuse();
   CLI::App app{"stliod: dynamic-aware LiDAR-inertial odometry daemon on DDS"};
   std::string config_path, state_dir;
   int domain = -1;

@@ -200,3 +200,21 @@ TEST_CASE("static map: rejects a resolution or removal voxel out of range") {
   CHECK_THROWS_AS(make(0.05, 0.025), std::invalid_argument);  // 0.5 x
   CHECK_THROWS_AS(make(0.05, 0.0), std::invalid_argument);
 }
+
+TEST_CASE("static map: one point per cell, the first seen, when a scan returns to a region late") {
+  // The update remembers recent regions in a small cache; a region evicted from it and met again
+  // later in the same scan must keep the cells it already took.
+  StaticMap map;  // 0.05 m cells, 0.2 m regions
+  std::vector<Vector3d> scan;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int x = 0; x < 60; ++x)
+      for (int y = 0; y < 60; ++y)  // 3600 regions per pass, more than the cache holds
+        scan.emplace_back(0.2 * x + 0.01 + 0.06 * pass, 0.2 * y + 0.01, 0.01);
+  const MapDelta d = map.update(scan, {});
+  REQUIRE(d.added.size() == scan.size());  // the second pass lands in the next cell along x
+  for (size_t i = 0; i < scan.size(); ++i) CHECK(d.added[i] == scan[i].cast<float>());
+  std::vector<Vector3d> again;
+  for (const Vector3d& p : scan) again.push_back(p + Vector3d(0.001, 0.001, 0.001));
+  CHECK(map.update(again, {}).added.empty());
+  CHECK(map.size() == scan.size());
+}

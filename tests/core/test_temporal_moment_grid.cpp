@@ -136,3 +136,38 @@ TEST_CASE("moment grid: rejects bad configuration and input, skips non-finite po
   CHECK_FALSE(grid.cellOf({NAN, 0, 0}).has_value());
   CHECK(grid.moments({NAN, 0, 0}, kEpoch, 1.0).neighbours == 0);
 }
+
+TEST_CASE("moment grid: exact moments when a frame returns to its cells after thousands of others") {
+  // Insertion remembers recent cells in a small cache: a cell evicted from it while the frame
+  // still accumulates its share must be found again, and expiry must remove all of it.
+  const double cell = 0.5;
+  TemporalMomentGrid grid(TemporalMomentGridConfig{1.0, cell});
+  std::vector<Stored> kept;
+  for (int f = 0; f < 3; ++f) {
+    const double ft = kEpoch + 0.1 * f;
+    std::vector<Eigen::Vector3d> pts;
+    std::vector<double> times;
+    for (int pass = 0; pass < 3; ++pass)  // 3 passes over 40 x 40 x 2 = 3200 cells
+      for (int x = 0; x < 40; ++x)
+        for (int y = 0; y < 40; ++y)
+          for (int z = 0; z < 2; ++z) {
+            pts.emplace_back((x + 0.2 + 0.3 * pass) * cell, (y + 0.5) * cell, (z + 0.4) * cell);
+            times.push_back(ft - 0.01 * pass);
+            kept.push_back(Stored{pts.back(), times.back(), f});
+          }
+    grid.insertFrame(ft, pts, times);
+  }
+  CHECK(grid.cellCount() == 3200);
+  CHECK(grid.pointCount() == kept.size());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uq(0.3, 19.7);
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::Vector3d q(uq(rng), uq(rng), 0.5);
+    const double qt = kEpoch + 0.25;
+    checkSame(grid.moments(q, qt, 1.0), bruteForce(kept, q, qt, cell, 1.0), 1e-7);
+  }
+  grid.expire(kEpoch + 1.15);  // frames 0 and 1 go: each had exactly one share per cell
+  CHECK(grid.frameCount() == 1);
+  CHECK(grid.pointCount() == kept.size() / 3);
+  CHECK(grid.cellCount() == 3200);
+}

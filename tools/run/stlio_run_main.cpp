@@ -8,6 +8,7 @@
 
 #include <tbb/global_control.h>
 
+#include "stlio/run/malloc_tuning.hpp"
 #include "stlio/run/runner.hpp"
 
 namespace {
@@ -45,6 +46,7 @@ const char* const kDescription =
 }  // namespace
 
 int main(int argc, char** argv) {
+  stlio::run::keepFreedMemoryForReuse();
   CLI::App app{kDescription};
   stlio::run::RunOptions options;
   bool quiet = false;
