@@ -22,6 +22,8 @@ packages=(
   systemd dpkg-dev
   # the docs' pictures (tools/docs/pictures.sh)
   graphviz
+  # benchmarks and profiles (tools/bench: stlio-bench's config overrides; perf for the hot paths)
+  python3-yaml linux-perf
 )
 
 # One dpkg-query for all packages keeps the already-installed case fast.
