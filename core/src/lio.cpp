@@ -159,7 +159,7 @@ struct Lio::Impl {
     detector.commit(world_points);
   }
 
-  ScanResult process(const Scan& scan) {
+  ScanResult process(const Scan& scan, const Lio::PoseReady& on_pose) {
     const auto start = Clock::now();
     ScanResult result;
     result.header_stamp_ns = scan.header_stamp_ns;
@@ -247,8 +247,20 @@ struct Lio::Impl {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = state.rotation;
     pose.translation() = state.position;
+    result.has_pose = true;
+    result.world_T_body = pose;
+    result.velocity = state.velocity;
+    if (!segments.empty()) result.angular_velocity = segments.back().angular_velocity;
+    // The filter's rotation error is about body axes; consumers (ROS) expect world axes.
+    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+    J.topLeftCorner<3, 3>() = state.rotation;
+    result.pose_cov = J * state.cov.topLeftCorner<6, 6>() * J.transpose();
+    result.times.stability = stability_ms;
+    if (on_pose) on_pose(result);
+
     // The labels and the map use the classification at the final pose (joint), or the one the
-    // registration used (sequential); without a registration, the pose is the prior.
+    // registration used (sequential); without a registration, the pose is the prior. Not
+    // needed for the pose itself, so after on_pose.
     if (dynamic && (!registered || dyn.mode == DynamicMode::kJoint)) classifyAt(pose);
     result.times.stability = stability_ms;
     if (dynamic) result.stability = detector.counts();
@@ -265,14 +277,6 @@ struct Lio::Impl {
           mapScan(mapping, scan, pose, body, ds, config.downsample_voxel,
                   dynamic ? &detector.stability() : nullptr, result);
         });
-    result.has_pose = true;
-    result.world_T_body = pose;
-    result.velocity = state.velocity;
-    if (!segments.empty()) result.angular_velocity = segments.back().angular_velocity;
-    // The filter's rotation error is about body axes; consumers (ROS) expect world axes.
-    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
-    J.topLeftCorner<3, 3>() = state.rotation;
-    result.pose_cov = J * state.cov.topLeftCorner<6, 6>() * J.transpose();
     result.times.total = msSince(start);
     return result;
   }
@@ -295,15 +299,15 @@ size_t Lio::queuedScans() const { return impl_->scans.size(); }
 const VoxelMap& Lio::map() const { return impl_->map; }
 const StaticMap& Lio::staticMap() const { return impl_->mapping.map(); }
 
-ScanResult Lio::processNext() {
+ScanResult Lio::processNext(const PoseReady& on_pose) {
   Scan scan = std::move(impl_->scans.front());
   impl_->scans.pop_front();
-  return impl_->process(scan);
+  return impl_->process(scan, on_pose);
 }
 
-std::vector<ScanResult> Lio::flush() {
+std::vector<ScanResult> Lio::flush(const PoseReady& on_pose) {
   std::vector<ScanResult> out;
-  while (ready()) out.push_back(processNext());
+  while (ready()) out.push_back(processNext(on_pose));
   while (!impl_->scans.empty()) {
     const Scan& scan = impl_->scans.front();
     ScanResult r;

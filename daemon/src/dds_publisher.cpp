@@ -37,6 +37,10 @@ void DdsPublisher::tryWrite(W& writer, const M& message) {
   }
 }
 
+void DdsPublisher::onPose(const PoseOutput& pose, SteadyTime) {
+  tryWrite(odometry_, run::toOdometry(pose.partial, frames_));
+}
+
 void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
   dds::ScanLabelsMessage labels;
   labels.header = out.header;
@@ -51,8 +55,12 @@ void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
     labels.labels = r.labels;
     if (r.has_pose) {
       const io::OdometryMessage odom = run::toOdometry(r, frames_);
-      tryWrite(odometry_, odom);
-      labels.facts.latency_ms = msSince(out.arrival);
+      if (out.pose_sent) {
+        labels.facts.latency_ms = out.pose_latency_ms;
+      } else {  // the estimator did not announce this pose early: the odometry goes now
+        tryWrite(odometry_, odom);
+        labels.facts.latency_ms = msSince(out.arrival);
+      }
       dds::MapDeltaMessage delta;
       delta.header = {odom.header.stamp_ns, frames_.odom_frame};
       delta.delta = r.map_delta;

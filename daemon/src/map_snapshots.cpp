@@ -1,8 +1,15 @@
 #include "map_snapshots.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "stlio/dds/dds_error.hpp"
 
 namespace stlio::daemon {
+namespace {
+constexpr int kSnapshotNice = 10;
+}  // namespace
 
 MapSnapshots::MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period)
     : writer_(writer), period_(period), thread_([this] { loop(); }) {}
@@ -15,6 +22,10 @@ void MapSnapshots::add(const dds::MapDeltaMessage& delta, double pose_time) {
 }
 
 void MapSnapshots::loop() {
+  // A snapshot of a large map takes 100+ ms of one core: at nice 10 it takes what the estimator
+  // leaves, instead of halving the cores of the scan that arrives meanwhile. (Linux: the nice
+  // value of one thread, by its id; lowering priority needs no privilege.)
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kSnapshotNice);
   Item item;
   for (;;) {
     if (queue_.wait_dequeue_timed(item, 100000)) {

@@ -38,6 +38,8 @@ struct RawCloud {
   }
 };
 
+using Output = std::variant<PoseOutput, ScanOutput>;  // what the estimator hands the publisher
+
 struct DecodedScan {
   ScanOutput output;         // everything but the result
   std::optional<Scan> scan;  // empty: not decoded
@@ -128,7 +130,7 @@ struct Pipeline::Impl {
       // they come, so the drop decision sees the whole backlog.
       while (lio.ready()) {
         worked = true;
-        attach(in_flight, lio.processNext());
+        attach(in_flight, lio.processNext(poseReady(in_flight)));
         heartbeat_ns[1] = nowNs();  // progress, not loop turns: overload is not a hang
         takeInputs(lio, in_flight);
       }
@@ -138,7 +140,7 @@ struct Pipeline::Impl {
         break;
       if (!worked) estimate_wake.wait(100000);
     }
-    for (ScanResult& r : lio.flush()) attach(in_flight, std::move(r));
+    for (ScanResult& r : lio.flush(poseReady(in_flight))) attach(in_flight, std::move(r));
     while (!in_flight.empty()) {  // inputs the estimator never answered: a core bug, still out
       emit(std::move(in_flight.front()));
       in_flight.pop_front();
@@ -186,6 +188,19 @@ struct Pipeline::Impl {
     return nullptr;
   }
 
+  // Hands a scan's pose to the publisher the moment the estimator has it.
+  Lio::PoseReady poseReady(const std::deque<ScanOutput>& in_flight) {
+    return [this, &in_flight](const ScanResult& partial) {
+      for (const ScanOutput& o : in_flight) {
+        if (!o.decoded || o.header.stamp_ns != partial.header_stamp_ns) continue;
+        PoseOutput pose{o.header, o.arrival, partial};
+        pose.partial.labels = {};  // the input's size, all FILTERED so far: not needed
+        emit(std::move(pose));
+        return;
+      }
+    };
+  }
+
   void attach(std::deque<ScanOutput>& in_flight, ScanResult result) {
     if (result.has_pose) pose_seen = true;
     emitUndecodedFront(in_flight);
@@ -209,7 +224,7 @@ struct Pipeline::Impl {
     }
   }
 
-  void emit(ScanOutput out) {
+  void emit(Output out) {
     // The publisher is never expected to lag 64 scans behind; if it does, outputs wait here
     // rather than being lost (the estimator's queue then fills and drops by policy).
     while (!output_queue.try_enqueue(std::move(out))) {
@@ -226,9 +241,12 @@ struct Pipeline::Impl {
     for (;;) {
       heartbeat_ns[2] = nowNs();
       const bool upstream_done = estimate_done;
-      ScanOutput out;
+      Output out;
       while (output_queue.try_dequeue(out)) {
-        publishOne(out);
+        if (PoseOutput* pose = std::get_if<PoseOutput>(&out))
+          publishPose(*pose);
+        else
+          publishOne(std::get<ScanOutput>(out));
         heartbeat_ns[2] = nowNs();
       }
       const SteadyTime now = Clock::now();
@@ -243,7 +261,22 @@ struct Pipeline::Impl {
     publishStatus(Clock::now(), "stopping");
   }
 
-  void publishOne(const ScanOutput& out) {
+  void publishPose(const PoseOutput& pose) {
+    const SteadyTime start = Clock::now();
+    sink.onPose(pose, start);
+    const double latency = msBetween(pose.arrival, Clock::now());
+    pose_latencies.emplace_back(pose.header.stamp_ns, latency);
+    odometry_latency.add(latency);
+  }
+
+  void publishOne(ScanOutput& out) {
+    // A scan's pose comes before its output in the same queue, and outputs come in scan order
+    // (those without a pose never had an entry), so the match is at the front.
+    if (!pose_latencies.empty() && pose_latencies.front().first == out.header.stamp_ns) {
+      out.pose_sent = true;
+      out.pose_latency_ms = pose_latencies.front().second;
+      pose_latencies.pop_front();
+    }
     const SteadyTime start = Clock::now();
     sink.onScan(out, start);
     const SteadyTime end = Clock::now();
@@ -298,7 +331,7 @@ struct Pipeline::Impl {
     s.imu_rejected = imu_rejected;
     s.queue_overflows = imu_overflows;
     s.latency = {decode_latency.take(), estimate_latency.take(), publish_latency.take(),
-                 end_to_end_latency.take()};
+                 end_to_end_latency.take(), odometry_latency.take()};
     s.queues = {{"imu", static_cast<uint32_t>(imu_queue.size_approx()),
                  static_cast<uint32_t>(config.imu_queue)},
                 {"clouds", static_cast<uint32_t>(cloud_queue.size_approx()),
@@ -334,7 +367,7 @@ struct Pipeline::Impl {
   ReaderWriterQueue<io::ImuMessage> imu_queue;
   ReaderWriterQueue<RawCloud> cloud_queue;
   ReaderWriterQueue<DecodedScan> scan_queue;
-  ReaderWriterQueue<ScanOutput> output_queue;
+  ReaderWriterQueue<Output> output_queue;
   Semaphore decode_wake, estimate_wake, publish_wake;
 
   std::atomic<bool> accepting{true}, decode_done{false}, estimate_done{false};
@@ -355,7 +388,9 @@ struct Pipeline::Impl {
   SteadyTime started = Clock::now(), last_status = Clock::now();
   uint64_t period_imu_mark = 0, period_scan_mark = 0, period_odometry = 0, period_scans = 0;
   LatencyWindow decode_latency{"decode"}, estimate_latency{"estimate"}, publish_latency{"publish"},
-      end_to_end_latency{"end_to_end"};
+      end_to_end_latency{"end_to_end"}, odometry_latency{"odometry"};
+  std::deque<std::pair<int64_t, double>> pose_latencies;  // (stamp, ms) of poses sent, not yet
+                                                          // followed by their ScanOutput
   dds::TrackingState state = dds::TrackingState::kInitialising;
   double last_condition_rotation = 0, last_condition_position = 0;
   uint64_t map_version = 0, map_points = 0;

@@ -59,9 +59,16 @@ daemon::PipelineConfig pipelineConfig() {
 
 class CollectingSink : public daemon::ScanSink {
  public:
+  void onPose(const daemon::PoseOutput& pose, daemon::SteadyTime) override {
+    poses.push_back(pose);
+    events.emplace_back('p', pose.header.stamp_ns);
+  }
   void onScan(const daemon::ScanOutput& output, daemon::SteadyTime) override {
     outputs.push_back(output);
+    events.emplace_back('s', output.header.stamp_ns);
   }
+  std::vector<daemon::PoseOutput> poses;
+  std::vector<std::pair<char, int64_t>> events;  // 'p' pose, 's' scan output; with the stamp
   void onStatus(const dds::StatusMessage& status) override { statuses.push_back(status); }
   std::vector<daemon::ScanOutput> outputs;
   std::vector<dds::StatusMessage> statuses;
@@ -140,6 +147,33 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
   CHECK(sink.statuses.size() >= 2);
   CHECK(sink.statuses.back().state == "stopping");
   CHECK(sink.statuses.back().scans_processed == rec.clouds.size());
+
+  // Every pose went to the sink once, early: right before its scan's output (nothing of another
+  // scan in between), and equal to the pose in that output.
+  size_t with_pose = 0, i_pose = 0;
+  for (size_t e = 0; e < sink.events.size(); ++e) {
+    if (sink.events[e].first != 'p') continue;
+    REQUIRE(e + 1 < sink.events.size());
+    CHECK(sink.events[e + 1] == std::make_pair('s', sink.events[e].second));
+  }
+  for (const daemon::ScanOutput& out : sink.outputs) {
+    if (!out.result || !out.result->has_pose) {
+      CHECK_FALSE(out.pose_sent);
+      continue;
+    }
+    ++with_pose;
+    CHECK(out.pose_sent);
+    CHECK(out.pose_latency_ms >= 0);
+    REQUIRE(i_pose < sink.poses.size());
+    const daemon::PoseOutput& pose = sink.poses[i_pose++];
+    CHECK(pose.header.stamp_ns == out.header.stamp_ns);
+    CHECK(pose.partial.world_T_body.matrix() == out.result->world_T_body.matrix());
+    CHECK(pose.partial.pose_cov == out.result->pose_cov);
+    CHECK(pose.partial.velocity == out.result->velocity);
+    CHECK(pose.partial.labels.empty());
+  }
+  CHECK(with_pose > 0);
+  CHECK(sink.poses.size() == with_pose);
 }
 
 TEST_CASE("an estimator that falls behind drops whole scans, counted, and stays continuous") {

@@ -33,6 +33,10 @@ def parse_args(argv):
                    help="x real time, 0 = flow-controlled (default: %(default)s)")
     p.add_argument("--duration", type=float, default=None, help="simulated seconds")
     p.add_argument("--domain", type=int, default=77, help="DDS domain (default: %(default)s)")
+    p.add_argument("--settle", type=float, default=2.0,
+                   help="s after the first pose before the steady latency counts: the scans "
+                        "of the IMU initialisation window wait for it by design "
+                        "(default: %(default)s)")
     args = p.parse_args(argv)
     build = Path(args.build) if Path(args.build).is_absolute() else REPO / args.build
     args.programs = {"sim": build / "tools/sim/stlio-sim", "eval": build / "tools/eval/stlio-eval",
@@ -75,12 +79,19 @@ def run_rate(args, scenario, sensor, pair_dir, rate):
     stats = ab.read_json(run_dir / "stats.json") or {}
     ev = ab.read_json(run_dir / "eval.json") or {}
     status = stats.get("daemon_status", {})
+    rows = ab.dig(stats, "latency_per_scan", "rows") or []
+    steady = sorted(ms for t, ms in rows if ms is not None and rows and t >= rows[0][0] + args.settle)
     return {"rate": rate, "replay_seconds": seconds, "replay_exit": code,
             "daemon_exit": daemon_code, "record_exit": record_code,
             "scans_received": status.get("scans_received"),
             "scans_published": status.get("scans_processed"),
             "scans_dropped": status.get("scans_dropped"),
             "latency_ms": stats.get("latency_ms"),
+            "steady_latency_ms": {"scans": len(steady),
+                                  "p50": steady[len(steady) // 2] if steady else None,
+                                  "p99": steady[min(len(steady) - 1, int(0.99 * len(steady)))]
+                                  if steady else None,
+                                  "max": steady[-1] if steady else None},
             "odometry_max_gap_s": stats.get("odometry_max_gap_s"),
             "ate_m": ab.dig(ev, "trajectory", "ate_m", "rmse"),
             "ha": ab.dig(ev, "labels", "ha")}
@@ -104,14 +115,17 @@ def main(argv):
             results.append(r)
     (out / "daemon.json").write_text(json.dumps(results, indent=2) + "\n")
     print("| pair | rate | received | published | dropped | latency p50 / p99 / max ms "
-          "| max odometry gap s | ATE m | HA |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          f"| after the first {args.settle:g} s with a pose | max odometry gap s | ATE m | HA |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         lat = r["latency_ms"] or {}
+        st = r["steady_latency_ms"]
         rate = "flow-controlled" if r["rate"] == 0 else f"{r['rate']:g}x"
         print(f"| {r['pair']} | {rate} | {r['scans_received']} | {r['scans_published']} | "
               f"{r['scans_dropped']} | {ab.fmt(lat.get('p50'), '.1f')} / "
               f"{ab.fmt(lat.get('p99'), '.1f')} / {ab.fmt(lat.get('max'), '.1f')} | "
+              f"{ab.fmt(st['p50'], '.1f')} / {ab.fmt(st['p99'], '.1f')} / "
+              f"{ab.fmt(st['max'], '.1f')} | "
               f"{ab.fmt(r['odometry_max_gap_s'], '.2f')} | {ab.fmt(r['ate_m'], '.3f')} | "
               f"{ab.fmt(r['ha'], '.1f', 100)} |")
     return 0

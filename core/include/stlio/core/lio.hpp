@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -104,11 +105,18 @@ class Lio {
   void addScan(Scan scan);
   // True when the oldest queued scan can be processed now.
   bool ready() const;
+  // Called inside processNext() as soon as a scan's pose is known, before the maps are updated
+  // and the map-building stage runs: lets a caller publish odometry without waiting for them.
+  // `partial` has the header stamp, time, state, pose, covariance, velocities, registration
+  // figures and the times up to the registration; the final stability classification (labels,
+  // stability counts), map delta and mapping counts are not made yet. Runs on the caller's thread and must not call back into the Lio.
+  using PoseReady = std::function<void(const ScanResult& partial)>;
+
   // Processes the oldest queued scan (call only when ready()).
-  ScanResult processNext();
+  ScanResult processNext(const PoseReady& on_pose = {});
   // Processes the remaining scans that IMU data covers, e.g. at the end of a recording; scans
   // that can never be covered are returned without a pose and with a message.
-  std::vector<ScanResult> flush();
+  std::vector<ScanResult> flush(const PoseReady& on_pose = {});
 
   size_t queuedScans() const;
   const VoxelMap& map() const;

@@ -22,6 +22,7 @@ class DdsPublisher : public ScanSink {
   DdsPublisher(const dds::Participant& participant, const DaemonConfig& config);
   ~DdsPublisher() override;
 
+  void onPose(const PoseOutput& pose, SteadyTime now) override;  // the odometry, at once
   void onScan(const ScanOutput& output, SteadyTime now) override;
   void onStatus(const dds::StatusMessage& status) override;
 

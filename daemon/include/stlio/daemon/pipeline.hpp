@@ -6,6 +6,10 @@
 //   pushCloud (cloud reader's callback) → [clouds] → decode → [scans] → estimate → [outputs] →
 //   publish
 //
+// [outputs] carries two things per scan, in order: its pose as soon as the estimator has it
+// (published as odometry at once), then everything else (labels, map delta) once the map update
+// and the map-building stage are done.
+//
 // IMU is never dropped: its queue holds many seconds and the estimator takes it before anything
 // else. When the estimator falls behind, whole scans are dropped by one policy, "drop newest":
 // a scan that arrives while the estimator lags more than `max_lag` seconds of sensor time behind
@@ -18,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "stlio/core/lio.hpp"
 #include "stlio/dds/stlio_messages.hpp"
@@ -44,6 +49,15 @@ struct PipelineConfig {
   double status_period = 1.0;  // s between status reports
 };
 
+// A scan's pose, handed to the sink as soon as the estimator has it (Lio::PoseReady): before the
+// map update and the map-building stage, whose results follow in the scan's ScanOutput. The
+// odometry goes out without waiting for them.
+struct PoseOutput {
+  io::Header header;   // the input's
+  SteadyTime arrival;  // when the cloud's callback took it
+  ScanResult partial;  // pose fields only (see Lio::PoseReady); labels left empty
+};
+
 // What became of one accepted input scan, handed to the sink in input order.
 struct ScanOutput {
   io::Header header;        // the input's
@@ -54,12 +68,17 @@ struct ScanOutput {
   std::string decode_error;
   double decode_ms = 0;
   SteadyTime arrival;  // when the cloud's callback took it
+  // Set by the pipeline: the sink's onPose() had this scan's pose, this long after arrival.
+  bool pose_sent = false;
+  double pose_latency_ms = 0;
 };
 
-// Called on the publish thread only.
+// Called on the publish thread only, in scan order: a scan's onPose() (when it has a pose)
+// before its onScan().
 class ScanSink {
  public:
   virtual ~ScanSink() = default;
+  virtual void onPose(const PoseOutput& /*pose*/, SteadyTime /*now*/) {}
   virtual void onScan(const ScanOutput& output, SteadyTime now) = 0;
   virtual void onStatus(const dds::StatusMessage& status) = 0;
 };
