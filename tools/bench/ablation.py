@@ -81,6 +81,9 @@ def parse_args(argv):
 
 
 def scenario_file(scenario):
+    """A library name (config/scenarios/NAME.yaml) or a path to a scenario file (*.yaml)."""
+    if scenario.endswith(".yaml"):
+        return Path(scenario).resolve()
     return REPO / "config" / "scenarios" / f"{scenario}.yaml"
 
 
@@ -153,8 +156,11 @@ def simulate(args, scenario, sensor, pair_dir, benchmark=False):
         log(f"[{scenario}:{sensor}] sim: kept {sim_dir}")
         return None
     shutil.rmtree(sim_dir, ignore_errors=True)
-    command = [args.programs["sim"], scenario_file(scenario), sim_dir, "--sensor", sensor,
-               "--quiet"] + ([] if benchmark else ["--no-benchmark"])
+    # keep_sensor: the scenario's own sensor section (e.g. an Ouster `columns` setting), which
+    # --sensor would replace; `sensor` then only names the config of stlio-run.
+    sensor_option = [] if getattr(args, "keep_sensor", False) else ["--sensor", sensor]
+    command = [args.programs["sim"], scenario_file(scenario), sim_dir, "--quiet"] + \
+        sensor_option + ([] if benchmark else ["--no-benchmark"])
     if args.duration is not None:
         command += ["--duration", repr(args.duration)]
     code, seconds = run_logged(command, pair_dir / "logs" / "sim.log")
