@@ -10,6 +10,7 @@
 #include "ros2_bag_writer.hpp"
 #include "stlio/dds/cdr.hpp"
 #include "stlio/dds/dds_error.hpp"
+#include "stlio/dds/stlio_messages.hpp"
 #include "stlio/io/bag.hpp"
 #include "stlio/io/ros2_bag.hpp"
 
@@ -115,7 +116,11 @@ TEST_CASE("broken ROS 2 bags and payloads are clear errors") {
   CHECK_THROWS_WITH(io::Ros2BagReader(dir + "/cut.mcap"), Contains("truncated"));
 
   const uint8_t short_payload[] = {0, 1, 0};
-  CHECK_THROWS_WITH(dds::decodeCdr<io::ImuMessage>(short_payload, 3), Contains("no header"));
+  CHECK_THROWS_WITH(dds::decodeCdr<io::ImuMessage>(short_payload, 3),
+                    Contains("no data after the header"));
+  const uint8_t header_only[] = {0, 1, 0, 0};  // found by fuzz_livox: an empty body
+  CHECK_THROWS_WITH(dds::decodeCdr<dds::LivoxDriver2Message>(header_only, 4),
+                    Contains("no data after the header"));
   const uint8_t xcdr2[] = {0, 7, 0, 0, 1, 2, 3, 4};
   CHECK_THROWS_WITH(dds::decodeCdr<io::ImuMessage>(xcdr2, sizeof xcdr2), Contains("encapsulation"));
   // A cloud whose data sequence claims more bytes than there are.

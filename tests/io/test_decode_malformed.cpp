@@ -115,3 +115,37 @@ TEST_CASE("time convention names parse and print", "[io][decode]") {
   CHECK_THAT(thrownMessage<std::invalid_argument>([&] { parseTimeConvention("stamp"); }),
              Contains("'stamp'") && Contains("offset_time"));
 }
+
+TEST_CASE("point times out of range are dropped, a cloud spanning more than a sweep refused",
+          "[io][decode]") {
+  // Found by fuzz_pointcloud2: absolute times far apart overflowed the ns arithmetic.
+  SECTION("absolute timestamps before the epoch or beyond 2^62 ns: those points are dropped") {
+    PointCloud2Message c = makeCloud(
+        {makeField("x", 0, PointFieldType::kFloat32), makeField("y", 4, PointFieldType::kFloat32),
+         makeField("z", 8, PointFieldType::kFloat32),
+         makeField("timestamp", 12, PointFieldType::kFloat64)},
+        20, 4);
+    const double stamps[4] = {1.7e18, 1.7e18 + 1e6, -9e18, 9.2e18};  // ns
+    for (size_t i = 0; i < 4; ++i) {
+      setField(c, i, 0, 1.0f + i);
+      setField(c, i, 12, stamps[i]);
+    }
+    DecodeStats stats;
+    const stlio::Scan scan = decodePointCloud2(c, CloudDecodeOptions{}, &stats);
+    CHECK(scan.points.size() == 2);
+    CHECK(stats.non_finite_points == 2);
+    CHECK(scan.end_time - scan.start_time == Approx(1e-3).margin(1e-6));  // epoch s in double
+  }
+  SECTION("a relative time of hours: the point is dropped") {
+    PointCloud2Message c = velodyne();
+    setField(c, 3, 18, 5000.0f);  // s after the sweep start
+    DecodeStats stats;
+    CHECK(decodePointCloud2(c, CloudDecodeOptions{}, &stats).points.size() == 3);
+    CHECK(stats.non_finite_points == 1);
+  }
+  SECTION("times spanning 20 s are not one sweep") {
+    PointCloud2Message c = velodyne();
+    setField(c, 3, 18, 20.0f);
+    expectError(c, "point times span 20", "check input.time_convention");
+  }
+}

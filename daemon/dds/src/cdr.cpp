@@ -16,7 +16,9 @@ template <class Message>
 Message decodeCdr(const uint8_t* data, size_t size) {
   using Sample = typename Wire<Message>::Sample;
   const dds_topic_descriptor_t* desc = Wire<Message>::descriptor();
-  if (size < 4) throw DdsError("CDR payload of " + std::to_string(size) + " bytes: no header");
+  if (size <= 4)
+    throw DdsError("CDR payload of " + std::to_string(size) + " bytes for " + desc->m_typename +
+                   ": no data after the header");
   // Encapsulation: 00 00 CDR big-endian, 00 01 CDR little-endian (XCDR1, what ROS 2 writes).
   if (data[0] != 0 || data[1] > 1)
     throw DdsError(std::string("CDR payload for ") + desc->m_typename +
@@ -75,5 +77,7 @@ template LivoxInterfacesMessage decodeCdr<LivoxInterfacesMessage>(const uint8_t*
 template std::vector<uint8_t> encodeCdr(const io::ImuMessage&);
 template std::vector<uint8_t> encodeCdr(const io::PointCloud2Message&);
 template std::vector<uint8_t> encodeCdr(const io::OdometryMessage&);
+template std::vector<uint8_t> encodeCdr(const LivoxDriver2Message&);
+template std::vector<uint8_t> encodeCdr(const LivoxInterfacesMessage&);
 
 }  // namespace stlio::dds

@@ -15,6 +15,16 @@ constexpr double kTwoPi = 6.28318530717958647692;
 // `timestamp` values above this are nanoseconds: 1e12 s is ~31,700 years, 1e12 ns is 17 minutes
 // after the epoch, so no real recording is ambiguous.
 constexpr double kTimestampNsThreshold = 1e12;
+// Per-point times beyond these cannot belong to a sweep; such points are dropped (and counted
+// with the non-finite ones) before any arithmetic could overflow: relative times within
+// 1000 s of the stamp, absolute ones from the epoch to 2^62 ns (year 2116).
+constexpr int64_t kMaxRelativeNs = 1000000000000;
+constexpr double kMaxRelativeSeconds = 1000.0;
+constexpr int64_t kMaxAbsoluteNs = int64_t{1} << 62;
+constexpr int64_t kMaxAbsoluteSeconds = kMaxAbsoluteNs / 1000000000;
+// A cloud whose kept points span more than this is not one sweep (a wrong time convention or
+// a corrupted field): refused rather than handed to the estimator as a sweep of minutes.
+constexpr double kMaxSweepSeconds = 10.0;
 
 // The time field(s) a convention reads; nullptr where it reads none.
 struct TimeFieldNames {
@@ -184,16 +194,23 @@ Scan decodePointCloud2(const PointCloud2Message& cloud, const CloudDecodeOptions
         }
         if (f_time2) {  // time_sec + time_nsec
           int64_t nsec = 0;
-          if (!readNs(*f_time2, p, nsec)) {
+          if (!readNs(*f_time2, p, nsec) || ns < 0 || ns >= kMaxAbsoluteSeconds || nsec < 0 ||
+              nsec >= 1000000000) {
             ++non_finite;
             continue;
           }
           ns = ns * 1000000000 + nsec;
+        } else if (ns < -kMaxRelativeNs || ns > kMaxRelativeNs) {
+          ++non_finite;
+          continue;
         }
         raw.ns.push_back(ns);
       } else if (f_time) {
         const double value = f_time->asDouble(p);
-        if (!std::isfinite(value)) {
+        const bool absolute = convention == TimeConvention::kTimestampAbsolute;
+        if (!std::isfinite(value) ||
+            (absolute ? !(value >= 0 && value < static_cast<double>(kMaxAbsoluteNs))
+                      : !(std::abs(value) <= kMaxRelativeSeconds))) {
           ++non_finite;
           continue;
         }
@@ -210,7 +227,16 @@ Scan decodePointCloud2(const PointCloud2Message& cloud, const CloudDecodeOptions
     }
   }
 
-  detail::applySweepTimes(sweepTimes(convention, raw, scan.header_stamp_ns, options), scan);
+  const detail::SweepTimes times = sweepTimes(convention, raw, scan.header_stamp_ns, options);
+  if (!times.offsets.empty()) {
+    const auto [lo, hi] = std::minmax_element(times.offsets.begin(), times.offsets.end());
+    if (*hi - *lo > kMaxSweepSeconds)
+      throw DecodeError("point times span " + std::to_string(*hi - *lo) + " s (" +
+                        toString(convention) + "), more than one sweep can (" +
+                        std::to_string(kMaxSweepSeconds) +
+                        " s): check input.time_convention, or a time field is corrupted");
+  }
+  detail::applySweepTimes(times, scan);
   if (stats != nullptr) {
     stats->time_used = convention;
     stats->non_finite_points = non_finite;

@@ -37,11 +37,14 @@ struct CloudDecodeOptions {
 
 struct DecodeStats {
   TimeConvention time_used = TimeConvention::kAuto;
-  uint32_t non_finite_points = 0;  // NaN / Inf coordinates: absent from Scan::points
+  // Points absent from Scan::points: NaN / Inf coordinates, or a time that is not finite or out
+  // of range (relative beyond 1000 s, absolute before the epoch or after 2^62 ns).
+  uint32_t non_finite_points = 0;
 };
 
 // Throws DecodeError on: unknown datatype codes, fields overlapping or outside point_step, missing
-// x/y/z, width*height*point_step != data size, row_step < width*point_step, no usable time.
+// x/y/z, width*height*point_step != data size, row_step < width*point_step, no usable time, point
+// times spanning more than 10 s (not one sweep).
 Scan decodePointCloud2(const PointCloud2Message& cloud, const CloudDecodeOptions& options,
                        DecodeStats* stats = nullptr);
 Scan decodeLivoxCustom(const LivoxCustomMessage& msg, DecodeStats* stats = nullptr);
