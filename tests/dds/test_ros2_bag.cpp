@@ -114,6 +114,38 @@ TEST_CASE("broken ROS 2 bags and payloads are clear errors") {
   cut.write(magic, sizeof magic);
   cut.close();
   CHECK_THROWS_WITH(io::Ros2BagReader(dir + "/cut.mcap"), Contains("truncated"));
+  // Found by fuzz_mcap: sizes claiming hundreds of MB in a file of bytes were allocated before
+  // the reader noticed. A record may not claim more than the file holds, nor a chunk more than
+  // 1024 times its compressed size.
+  const auto mcapWith = [&](const std::string& name, const std::vector<uint8_t>& record) {
+    std::vector<uint8_t> bytes = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+    bytes.insert(bytes.end(), record.begin(), record.end());
+    std::ofstream(dir + "/" + name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<long>(bytes.size()));
+    return dir + "/" + name;
+  };
+  const auto le = [](std::vector<uint8_t>& out, uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  std::vector<uint8_t> huge_record = {0x01};
+  le(huge_record, uint64_t{1} << 29, 8);  // 512 MiB claimed, 4 bytes there
+  le(huge_record, 0, 4);
+  CHECK_THROWS_WITH(io::Ros2BagReader(mcapWith("huge_record.mcap", huge_record)),
+                    Contains("536870912 bytes claimed, 4 left"));
+  std::vector<uint8_t> chunk_content;
+  le(chunk_content, 0, 8);             // message start time
+  le(chunk_content, 0, 8);             // message end time
+  le(chunk_content, uint64_t{1} << 29, 8);  // uncompressed size claimed
+  le(chunk_content, 0, 4);             // CRC
+  le(chunk_content, 4, 4);             // compression: "zstd"
+  chunk_content.insert(chunk_content.end(), {'z', 's', 't', 'd'});
+  le(chunk_content, 4, 8);             // 4 compressed bytes
+  le(chunk_content, 0, 4);
+  std::vector<uint8_t> chunk = {0x06};
+  le(chunk, chunk_content.size(), 8);
+  chunk.insert(chunk.end(), chunk_content.begin(), chunk_content.end());
+  CHECK_THROWS_WITH(io::Ros2BagReader(mcapWith("huge_chunk.mcap", chunk)),
+                    Contains("chunk claims 536870912 bytes from 4 zstd bytes"));
 
   const uint8_t short_payload[] = {0, 1, 0};
   CHECK_THROWS_WITH(dds::decodeCdr<io::ImuMessage>(short_payload, 3),

@@ -16,6 +16,7 @@ namespace stlio::io {
 namespace {
 
 constexpr uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+constexpr uint64_t kMaxCompressionRatio = 1024;  // uncompressed / compressed, per chunk
 enum Opcode : uint8_t {
   kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05,
   kChunk = 0x06, kDataEnd = 0x0F,
@@ -130,6 +131,9 @@ class McapFile : public Ros2BagReader::Storage {
     uint8_t magic[8];
     if (!in.read(reinterpret_cast<char*>(magic), 8) || std::memcmp(magic, kMagic, 8) != 0)
       throw Ros2BagError(path_ + ": not an MCAP file (no magic)");
+    in.seekg(0, std::ios::end);
+    const uint64_t file_size = static_cast<uint64_t>(in.tellg());
+    in.seekg(8);
     std::vector<uint8_t> content, chunk;
     for (;;) {
       uint8_t op = 0;
@@ -138,8 +142,13 @@ class McapFile : public Ros2BagReader::Storage {
           !in.read(reinterpret_cast<char*>(&length), 8))
         throw Ros2BagError(path_ + ": ends without DataEnd/Footer (truncated?)");
       if (op == kDataEnd || op == kFooter) return;
-      // 1 GiB: far above any real record (rosbag2 chunks are a few MB), and a corrupt length
-      // must not make us allocate the impossible.
+      // A corrupt length must not make us allocate the impossible: no record is longer than
+      // the rest of the file, nor than 1 GiB (rosbag2 chunks are a few MB).
+      const uint64_t left = file_size - static_cast<uint64_t>(in.tellg());
+      if (length > left)
+        throw Ros2BagError(path_ + ": truncated record (opcode " + std::to_string(op) + ", " +
+                           std::to_string(length) + " bytes claimed, " + std::to_string(left) +
+                           " left)");
       if (length > (uint64_t{1} << 30)) throw Ros2BagError(path_ + ": record length too large");
       content.resize(length);
       if (!in.read(reinterpret_cast<char*>(content.data()), static_cast<std::streamsize>(length)))
@@ -170,7 +179,12 @@ class McapFile : public Ros2BagReader::Storage {
     const std::string compression = c.string();
     const uint64_t size = c.number<uint64_t>();
     const uint8_t* src = c.take(size);
-    if (uncompressed > (uint64_t{1} << 30)) throw Ros2BagError(path_ + ": chunk too large");
+    // Neither zstd nor lz4 gets near 1024:1 on recorded messages; a corrupt size claiming more
+    // must not make us allocate it.
+    if (uncompressed > (uint64_t{1} << 30) ||
+        (!compression.empty() && uncompressed > size * kMaxCompressionRatio))
+      throw Ros2BagError(path_ + ": chunk claims " + std::to_string(uncompressed) +
+                         " bytes from " + std::to_string(size) + " " + compression + " bytes");
     buffer.resize(uncompressed);
     if (compression.empty()) {
       if (size != uncompressed) throw Ros2BagError(path_ + ": chunk sizes disagree");
