@@ -133,3 +133,11 @@ TEST_CASE("forEach visits every map of a list and names each item in errors") {
   CHECK_THAT(errorOf([] { mapOf("l: [3]").forEach("l", [](StrictMap&) {}); }),
              Catch::Contains("f.yaml.l[0]: expected a map of keys"));
 }
+
+TEST_CASE("a key that is not a plain name is an error, not a crash") {
+  // Found by fuzz_run_config: a complex key (`? {a: 1}`) threw yaml-cpp's own conversion error.
+  StrictMap m = mapOf("preprocess:\n  ? {min_range: 1.0}\n  : 2\n");
+  StrictMap p = m.child("preprocess");
+  CHECK(errorOf([&] { p.finish(); }) ==
+        "f.yaml.preprocess: a key at line 2, column 5 is not a plain name");  // at its {
+}

@@ -108,7 +108,13 @@ std::vector<Eigen::Vector2d> StrictMap::points2(const std::string& key) {
 void StrictMap::finish() const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {  // `? {a: 1}: ...` and the like: found by fuzz_run_config
+      const YAML::Mark mark = kv.first.Mark();
+      throw YamlError((path_.empty() ? std::string("top level") : path_) + ": a key at line " +
+                      std::to_string(mark.line + 1) + ", column " +
+                      std::to_string(mark.column + 1) + " is not a plain name");
+    }
+    const std::string key = kv.first.Scalar();
     if (!used_.count(key)) {
       std::string known;
       for (const auto& k : used_) known += (known.empty() ? "" : ", ") + k;
