@@ -146,6 +146,15 @@ TEST_CASE("broken ROS 2 bags and payloads are clear errors") {
   chunk.insert(chunk.end(), chunk_content.begin(), chunk_content.end());
   CHECK_THROWS_WITH(io::Ros2BagReader(mcapWith("huge_chunk.mcap", chunk)),
                     Contains("chunk claims 536870912 bytes from 4 zstd bytes"));
+  // Also found by fuzz_mcap: an empty uncompressed chunk (valid) copied from a null pointer.
+  std::vector<uint8_t> empty = {0x06};
+  le(empty, 8 + 8 + 8 + 4 + 4 + 8, 8);
+  empty.insert(empty.end(), 8 + 8 + 8 + 4 + 4 + 8, 0);  // times, sizes 0, CRC, no compression
+  empty.push_back(0x0F);                // DataEnd
+  le(empty, 4, 8);
+  le(empty, 0, 4);
+  const io::Ros2BagReader empty_chunk(mcapWith("empty_chunk.mcap", empty));
+  CHECK(empty_chunk.topics().empty());
 
   const uint8_t short_payload[] = {0, 1, 0};
   CHECK_THROWS_WITH(dds::decodeCdr<io::ImuMessage>(short_payload, 3),

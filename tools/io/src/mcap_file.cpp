@@ -188,7 +188,7 @@ class McapFile : public Ros2BagReader::Storage {
     buffer.resize(uncompressed);
     if (compression.empty()) {
       if (size != uncompressed) throw Ros2BagError(path_ + ": chunk sizes disagree");
-      std::memcpy(buffer.data(), src, size);
+      if (size > 0) std::memcpy(buffer.data(), src, size);  // an empty vector's data() is null
     } else if (compression == "zstd") {
       const size_t n = ZSTD_decompress(buffer.data(), buffer.size(), src, size);
       if (ZSTD_isError(n) || n != uncompressed)
