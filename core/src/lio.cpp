@@ -9,6 +9,7 @@
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/iekf_update.hpp"
 #include "stlio/core/imu_propagation.hpp"
+#include "stlio/core/long_term_surface.hpp"
 #include "stlio/core/point_noise.hpp"
 #include "stlio/core/range_mask.hpp"
 #include "stlio/core/undistort.hpp"
@@ -265,6 +266,20 @@ struct Lio::Impl {
     result.times.stability = stability_ms;
     if (dynamic) result.stability = detector.counts();
 
+    // The map-building stage's own false-positive test against M_v, before M_v takes this scan.
+    // The registration and M_v keep the stability as classified (see long_term_surface.hpp).
+    const SpatialConsistencyConfig& scc = config.mapping.consistency;
+    const std::vector<Stability>* mapping_stability = dynamic ? &detector.stability() : nullptr;
+    std::vector<Stability> returned;
+    double long_term_ms = 0;
+    int long_term_points = 0;
+    if (dynamic && scc.enabled && scc.long_term.min_scans > 0) {
+      const auto t = Clock::now();
+      returned = detector.stability();
+      long_term_points = returnLongTermSurfaces(map, pose, reg, scc.long_term, returned);
+      mapping_stability = &returned;
+      long_term_ms = msSince(t);
+    }
     // M_v and M_t on one side, the labels, SCC and static map on the other: they read the same
     // final pose and stability and write disjoint state, so they run concurrently.
     tbb::parallel_invoke(
@@ -274,9 +289,11 @@ struct Lio::Impl {
           result.times.map_update = msSince(t);
         },
         [&] {
-          mapScan(mapping, scan, pose, body, ds, config.downsample_voxel,
-                  dynamic ? &detector.stability() : nullptr, result);
+          mapScan(mapping, scan, pose, body, ds, config.downsample_voxel, mapping_stability,
+                  result);
         });
+    result.times.mapping += long_term_ms;
+    result.mapping.long_term_points = long_term_points;
     result.times.total = msSince(start);
     return result;
   }

@@ -144,7 +144,7 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
     VoxelTree& tree = m.trees[slot];
     for (int32_t k = b == 0 ? 0 : m.offsets[b - 1]; k < m.offsets[b]; ++k) {
       const PointWithCov& p = points[m.order[k]];
-      tree.add(p.point, p.cov, m.params);
+      tree.add(p.point, p.cov, m.params, m.epoch);
     }
     m.planes -= tree.planes().size();
     const bool rebuilt = tree.finishBatch(m.params);

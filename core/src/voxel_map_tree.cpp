@@ -44,10 +44,11 @@ VoxelTree::VoxelTree(const Eigen::Vector3d& origin, double voxel_size)
 }
 
 void VoxelTree::add(const Eigen::Vector3d& point, const Eigen::Matrix3d& cov,
-                    const TreeParams& params) {
+                    const TreeParams& params, uint32_t batch) {
   StoredPoint stored;
   stored.local = (point - origin_).cast<float>();
   stored.cov = packSymmetric(cov).cast<float>();
+  stored.batch = batch;
   addToNode(0, stored, params);
 }
 
@@ -55,6 +56,12 @@ void VoxelTree::addToNode(int32_t index, const StoredPoint& point, const TreePar
   while (nodes_[index].state == NodeState::kSplit) index = childFor(index, point.local);
   Node& node = nodes_[index];
   if (node.frozen) return;
+  // Points arrive batch by batch (a split pushes them down in arrival order too), so a change
+  // of batch is a new scan.
+  if (node.scans == 0 || node.last_batch != point.batch) {
+    node.last_batch = point.batch;
+    ++node.scans;
+  }
   node.moments.add(point.local.cast<double>(), point.cov.cast<double>());
   if (node.state == NodeState::kAccumulating) {
     node.points.push_back(point);
@@ -113,6 +120,7 @@ void VoxelTree::classify(int32_t index, const TreeParams& params) {
     node.state = NodeState::kPlane;
     node.plane = *fit;
     node.plane.center += origin_;
+    node.plane.scans = node.scans;
     if (node.layer >= params.max_layer) {
       releasePoints(node);
     } else {
@@ -134,6 +142,7 @@ void VoxelTree::split(int32_t index, const TreeParams& params) {
   points.swap(nodes_[index].points);
   nodes_[index].state = NodeState::kSplit;
   nodes_[index].moments = PlaneMoments();
+  nodes_[index].scans = 0;
   // In arrival order, so each child sees its points in the order it would have seen them.
   for (const StoredPoint& p : points) addToNode(index, p, params);
 }

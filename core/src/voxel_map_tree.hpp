@@ -26,6 +26,7 @@ struct TreeParams {
 struct StoredPoint {
   Eigen::Vector3f local;
   Eigen::Matrix<float, 6, 1> cov;  // packed upper triangle
+  uint32_t batch = 0;              // the insert() it came with
 };
 
 enum class NodeState : uint8_t {
@@ -42,6 +43,8 @@ struct Node {
   bool frozen = false;         // a leaf that reached max_points: ignores further points
   bool refit_pending = false;  // queued for the refit at the end of the insert batch
   int fitted_points = 0;       // points in the last fit
+  uint32_t last_batch = 0;     // the latest insert() that gave the node a point
+  int32_t scans = 0;           // distinct insert() calls that gave it its points
   std::array<int32_t, 8> children{-1, -1, -1, -1, -1, -1, -1, -1};  // -1: octant not created
   PlaneMoments moments;
   std::vector<StoredPoint> points;  // for a possible split (see kEstablishedPlanePoints)
@@ -72,7 +75,9 @@ class VoxelTree {
   // decides where the next points go); refits of planes and non-planar leaves wait for
   // finishBatch, so a node is refitted at most once per batch however many points it received,
   // and only once its point count has grown by kRefitGrowth since its last fit.
-  void add(const Eigen::Vector3d& point, const Eigen::Matrix3d& cov, const TreeParams& params);
+  // `batch` tells insert() calls apart: a plane counts the scans that gave it points.
+  void add(const Eigen::Vector3d& point, const Eigen::Matrix3d& cov, const TreeParams& params,
+           uint32_t batch);
   // Runs the queued refits and refreshes the list of plane leaves; true if it was rebuilt (its
   // storage may have moved).
   bool finishBatch(const TreeParams& params);

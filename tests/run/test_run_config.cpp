@@ -259,6 +259,21 @@ TEST_CASE("consistency: and static_map: keys reach the config, bad values are er
             .lio.mapping.consistency.grow_distance < 0);
   CHECK(run::parseRunConfig("", "test").lio.mapping.consistency.grow_distance < 0);  // auto
 
+  const LongTermSurfaceConfig lt =
+      run::parseRunConfig(
+          "consistency: {long_term_min_scans: 4, long_term_max_sigma: 1.5,\n"
+          "              long_term_max_tilt_deg: 10, long_term_min_depth: 0.5}",
+          "test")
+          .lio.mapping.consistency.long_term;
+  CHECK(lt.min_scans == 4);
+  CHECK(lt.max_sigma == 1.5);
+  CHECK(lt.max_tilt_deg == 10);
+  CHECK(lt.min_depth == 0.5);
+  CHECK(run::parseRunConfig("", "test").lio.mapping.consistency.long_term.min_scans == 2);
+  CHECK_THAT(errorOf("consistency: {long_term_max_tilt_deg: 120}"),
+             Catch::Contains("consistency.long_term_max_tilt_deg"));
+  CHECK_THAT(errorOf("consistency: {long_term_min_scans: -1}"),
+             Catch::Contains("consistency.long_term_min_scans"));
   CHECK_THAT(errorOf("consistency: {grow_distance: far}"),
              Catch::Contains("consistency.grow_distance"));
   CHECK_THAT(errorOf("consistency: {static_overlap: 1.5}"),

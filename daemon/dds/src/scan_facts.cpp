@@ -8,8 +8,9 @@ namespace {
   X(propagate_ms, times.propagate)                                                                \
   X(undistort_ms, times.undistort)                                                                \
   X(downsample_ms, times.downsample)                                                              \
-  X(stability_ms, times.stability) X(registration_ms, times.registration)                         \
-      X(map_update_ms, times.map_update) X(mapping_ms, times.mapping) X(total_ms, times.total) X(                          \
+  X(stability_ms, times.stability)                                                                \
+  X(registration_ms, times.registration) X(map_update_ms, times.map_update)                       \
+      X(mapping_ms, times.mapping) X(total_ms, times.total) X(                                    \
           downsampled_points, downsampled_points) X(matched_points, matched_points)               \
           X(iterations, iterations) X(degeneracy_rotation, degeneracy_rotation) X(                \
               degeneracy_position, degeneracy_position) X(condition_rotation, condition_rotation) \
@@ -22,7 +23,8 @@ namespace {
                                       X(outlier_clusters, mapping.outliers)                       \
                                           X(noise_points, mapping.noise_points)                   \
                                               X(grown_points, mapping.grown_points)               \
-                                                  X(map_points, mapping.map_points)
+                                                  X(long_term_points, mapping.long_term_points)   \
+                                                      X(map_points, mapping.map_points)
 
 template <class To, class From>
 To as(From value) {

@@ -11,12 +11,13 @@ namespace {
   X(pose_time)                                                                                     \
   X(propagate_ms)                                                                                  \
   X(undistort_ms)                                                                                  \
-  X(downsample_ms) X(stability_ms) X(registration_ms) X(map_update_ms) X(mapping_ms) X(total_ms) X(decode_ms) \
+  X(downsample_ms)                                                                                 \
+  X(stability_ms) X(registration_ms) X(map_update_ms) X(mapping_ms) X(total_ms) X(decode_ms)       \
       X(latency_ms) X(downsampled_points) X(matched_points) X(iterations) X(degeneracy_rotation)   \
           X(degeneracy_position) X(condition_rotation) X(condition_position) X(stable) X(unstable) \
               X(unreliable) X(searches) X(fits) X(clusters) X(dynamic_clusters)                    \
                   X(false_positive_clusters) X(small_clusters) X(outlier_clusters) X(noise_points) \
-                      X(grown_points) X(map_points)
+                      X(grown_points) X(long_term_points) X(map_points)
 
 // Eigen's float vectors and the IDL's Point3f_ have the same layout: three packed floats.
 static_assert(sizeof(Eigen::Vector3f) == sizeof(stlio_msgs_msg_dds__Point3f_));

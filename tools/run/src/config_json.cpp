@@ -85,6 +85,10 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
       {"static_overlap", k.static_overlap},
       {"grow_distance", k.grow_distance < 0 ? nlohmann::ordered_json("auto")
                                             : nlohmann::ordered_json(k.grow_distance)},
+      {"long_term_min_scans", k.long_term.min_scans},
+      {"long_term_max_sigma", k.long_term.max_sigma},
+      {"long_term_max_tilt_deg", k.long_term.max_tilt_deg},
+      {"long_term_min_depth", k.long_term.min_depth},
       {"voxel_size", k.short_term.voxel_size},
       {"lifetime_seconds", k.short_term.lifetime_seconds},
       {"min_points", k.short_term.min_points},

@@ -234,6 +234,13 @@ void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
         throw ConfigError(m.where("grow_distance") + ": auto, 0 (off) or at most 5 m");
     }
   }
+  c.long_term.min_scans = m.integer("long_term_min_scans", c.long_term.min_scans, 0, 1000000);
+  c.long_term.max_sigma = m.positive("long_term_max_sigma", c.long_term.max_sigma);
+  c.long_term.max_tilt_deg = m.positive("long_term_max_tilt_deg", c.long_term.max_tilt_deg);
+  if (c.long_term.max_tilt_deg > 90.0)
+    throw ConfigError(m.where("long_term_max_tilt_deg") +
+                      ": an angle from the vertical, at most 90");
+  c.long_term.min_depth = m.nonNegative("long_term_min_depth", c.long_term.min_depth);
   ShortTermStaticMapConfig& t = c.short_term;
   t.voxel_size = cellSize(m, "voxel_size", t.voxel_size);
   t.lifetime_seconds = m.positive("lifetime_seconds", t.lifetime_seconds);

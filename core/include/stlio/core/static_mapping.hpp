@@ -25,6 +25,7 @@ struct StaticMappingCounts {
   int clusters = 0, dynamic = 0, false_positive = 0, too_small = 0, outliers = 0;
   int noise_points = 0;  // isolated unstable raw points
   int grown_points = 0;  // UNRELIABLE raw points taken into confirmed objects
+  int long_term_points = 0;  // unstable downsampled points on long-held M_v planes: STATIC
   size_t map_points = 0, scc_static_voxels = 0;
 };
 

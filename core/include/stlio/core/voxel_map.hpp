@@ -38,6 +38,9 @@ struct Plane {
   // so a small patch does not claim the whole voxel.
   double radius = 0;
   int points = 0;
+  // Distinct insert() calls (scans) that gave the plane its points, as of its last fit: a
+  // surface held over several scans, not the trace of one.
+  int scans = 0;
 };
 
 struct PlaneMatch {
@@ -65,6 +68,7 @@ class VoxelMap {
   // planar splits, pushing down the points it still holds: all of them until a fit has
   // confirmed it with 50 points (or 2 * min_points_to_fit), then those since its last refit.
   // Deterministic: the result depends only on the sequence of inputs.
+  // One call per scan: Plane::scans counts the calls.
   void insert(const std::vector<PointWithCov>& points);
   // The most probable plane near p (its root voxel, and the neighbour voxel toward p's position
   // in it when p lies within a quarter voxel of a face), gated by sigma_gate on the residual and

@@ -19,7 +19,7 @@ struct ScanFacts {
   double condition_rotation = 0, condition_position = 0;
   uint32_t stable = 0, unstable = 0, unreliable = 0, searches = 0, fits = 0;
   uint32_t clusters = 0, dynamic_clusters = 0, false_positive_clusters = 0, small_clusters = 0,
-           outlier_clusters = 0, noise_points = 0, grown_points = 0;
+           outlier_clusters = 0, noise_points = 0, grown_points = 0, long_term_points = 0;
   uint64_t map_points = 0;
   std::string message;
 };

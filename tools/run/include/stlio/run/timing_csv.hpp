@@ -16,7 +16,7 @@ inline constexpr const char* kTimingColumns =
     "mapping_ms,total_ms,points,downsampled,matched,iterations,degeneracy_rotation,"
     "degeneracy_position,condition_rotation,condition_position,stable,unstable,unreliable,"
     "searches,fits,clusters,dynamic_clusters,false_positive_clusters,small_clusters,"
-    "outlier_clusters,isolated_points,grown_points,map_points,state";
+    "outlier_clusters,isolated_points,grown_points,long_term_points,map_points,state";
 
 class TimingCsv {
  public:
