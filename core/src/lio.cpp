@@ -4,13 +4,13 @@
 
 #include <algorithm>
 
+#include "registration_points.hpp"
 #include "scan_mapping.hpp"
 #include "stage_clock.hpp"
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/iekf_update.hpp"
 #include "stlio/core/imu_propagation.hpp"
 #include "stlio/core/long_term_surface.hpp"
-#include "stlio/core/point_noise.hpp"
 #include "stlio/core/range_mask.hpp"
 #include "stlio/core/undistort.hpp"
 #include "stlio/core/voxel_downsample.hpp"
@@ -111,21 +111,6 @@ struct Lio::Impl {
     return segments;
   }
 
-  std::vector<RegistrationPoint> registrationPoints(const Scan& scan,
-                                                    const std::vector<Eigen::Vector3d>& body,
-                                                    const std::vector<uint32_t>& kept) const {
-    const Eigen::Matrix3d R_bl = config.body_T_lidar.linear();
-    std::vector<RegistrationPoint> out(kept.size());
-    for (size_t k = 0; k < kept.size(); ++k) {
-      const ScanPoint& p = scan.points[kept[k]];
-      const Eigen::Matrix3d lidar_cov = rangeBearingCovariance(
-          Eigen::Vector3d(p.x, p.y, p.z), config.range_sigma, config.bearing_sigma);
-      out[k].body = body[kept[k]];
-      out[k].body_cov = R_bl * lidar_cov * R_bl.transpose();
-    }
-    return out;
-  }
-
   // World points for the map, their covariance including the pose uncertainty.
   std::vector<PointWithCov> worldPoints(const std::vector<RegistrationPoint>& pts) const {
     const Eigen::Matrix3d& R = state.rotation;
@@ -182,7 +167,7 @@ struct Lio::Impl {
     t0 = Clock::now();
     const std::vector<uint8_t> in_range = rangeMask(scan, config.min_range, config.max_range);
     const Downsampled ds = downsampler.run(body, config.downsample_voxel, &in_range);
-    const std::vector<RegistrationPoint> reg = registrationPoints(scan, body, ds.kept);
+    const std::vector<RegistrationPoint> reg = registrationPoints(scan, body, ds.kept, config);
     result.downsampled_points = static_cast<int>(reg.size());
     result.times.downsample = msSince(t0);
 

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 
+#include "registration_points.hpp"
 #include "scan_mapping.hpp"
 #include "stage_clock.hpp"
+#include "stlio/core/long_term_surface.hpp"
 #include "stlio/core/range_mask.hpp"
 #include "stlio/core/voxel_downsample.hpp"
 
@@ -16,8 +18,32 @@ struct PosedMapping::Impl {
   DynamicDetector detector;
   VoxelDownsampler downsampler;
   StaticMapping mapping;
+  // M_v as Lio keeps it (its STABLE and UNRELIABLE points at the given poses), for the
+  // long-term test of the map-building stage only: nothing is registered here.
+  VoxelMap map;
+  bool long_term;
 
-  explicit Impl(const LioConfig& c) : config(c), detector(c.dynamic), mapping(c.mapping) {}
+  explicit Impl(const LioConfig& c)
+      : config(c),
+        detector(c.dynamic),
+        mapping(c.mapping),
+        map(c.map),
+        long_term(c.dynamic.mode != DynamicMode::kOff && c.mapping.consistency.enabled &&
+                  c.mapping.consistency.long_term.min_scans > 0) {}
+
+  void insertIntoMap(const std::vector<RegistrationPoint>& reg, const Eigen::Isometry3d& pose) {
+    const std::vector<Stability>& st = detector.stability();
+    const Eigen::Matrix3d R = pose.linear();
+    std::vector<PointWithCov> keep;
+    keep.reserve(reg.size());
+    for (size_t i = 0; i < reg.size(); ++i) {
+      if (st[i] != Stability::kStable &&
+          !(st[i] == Stability::kUnreliable && config.dynamic.map_unreliable))
+        continue;
+      keep.push_back({pose * reg[i].body, R * reg[i].body_cov * R.transpose()});
+    }
+    map.insert(keep);
+  }
 
   ScanResult process(const Scan& scan, const PoseTrack& track) {
     const auto start = Clock::now();
@@ -70,7 +96,21 @@ struct PosedMapping::Impl {
       result.stability = detector.counts();
       result.times.stability = msSince(t0);
     }
-    // M_t and the map-building stage write disjoint state: concurrently, as in Lio.
+    const std::vector<Stability>* mapping_stability = dynamic ? &detector.stability() : nullptr;
+    std::vector<Stability> returned;
+    std::vector<RegistrationPoint> reg;
+    double long_term_ms = 0;
+    int long_term_points = 0;
+    if (long_term) {
+      t0 = Clock::now();
+      reg = registrationPoints(scan, body, ds.kept, config);
+      returned = detector.stability();
+      long_term_points = returnLongTermSurfaces(map, *end_pose, reg,
+                                                config.mapping.consistency.long_term, returned);
+      mapping_stability = &returned;
+      long_term_ms = msSince(t0);
+    }
+    // M_t (and M_v) and the map-building stage write disjoint state: concurrently, as in Lio.
     tbb::parallel_invoke(
         [&] {
           if (!dynamic) return;
@@ -78,12 +118,15 @@ struct PosedMapping::Impl {
           std::vector<Eigen::Vector3d> world(ds.kept.size());
           for (size_t k = 0; k < ds.kept.size(); ++k) world[k] = *end_pose * body[ds.kept[k]];
           detector.commit(world);
+          if (long_term) insertIntoMap(reg, *end_pose);
           result.times.map_update = msSince(t);
         },
         [&] {
-          mapScan(mapping, scan, *end_pose, body, ds, config.downsample_voxel,
-                  dynamic ? &detector.stability() : nullptr, result);
+          mapScan(mapping, scan, *end_pose, body, ds, config.downsample_voxel, mapping_stability,
+                  result);
         });
+    result.times.mapping += long_term_ms;
+    result.mapping.long_term_points = long_term_points;
     result.has_pose = true;
     result.world_T_body = *end_pose;
     result.pose_cov.setZero();  // given, not estimated

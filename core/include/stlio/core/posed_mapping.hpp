@@ -13,8 +13,9 @@ namespace stlio {
 
 class PosedMapping {
  public:
-  // Uses body_T_lidar, the range limits, downsample_voxel, `dynamic` (mode off: every point
-  // STATIC) and `mapping` of the config; the rest is for registration.
+  // Uses body_T_lidar, the range limits, downsample_voxel, the LiDAR noise, `dynamic` (mode off:
+  // every point STATIC), `mapping` and `map` (M_v, kept as Lio keeps it for the long-term test of
+  // the map-building stage) of the config; the rest is for registration.
   explicit PosedMapping(const LioConfig& config);
   ~PosedMapping();
 
