@@ -266,7 +266,8 @@ struct Lio::Impl {
       long_term_ms = msSince(t);
     }
     // M_v and M_t on one side, the labels, SCC and static map on the other: they read the same
-    // final pose and stability and write disjoint state, so they run concurrently.
+    // final pose (the map stage the stability after the ground test) and write disjoint state,
+    // so they run concurrently.
     tbb::parallel_invoke(
         [&] {
           const auto t = Clock::now();

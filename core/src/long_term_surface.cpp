@@ -8,6 +8,9 @@
 #include <stdexcept>
 
 namespace stlio {
+namespace {
+constexpr double kHalfPi = 1.57079632679489661923;
+}  // namespace
 
 int returnLongTermSurfaces(const VoxelMap& map, const Eigen::Isometry3d& world_T_body,
                            const std::vector<RegistrationPoint>& points,
@@ -16,7 +19,8 @@ int returnLongTermSurfaces(const VoxelMap& map, const Eigen::Isometry3d& world_T
     throw std::invalid_argument("returnLongTermSurfaces: points and stability differ in size");
   if (config.min_scans <= 0) return 0;
   const Eigen::Matrix3d R = world_T_body.linear();
-  const double min_normal_z = std::cos(config.max_tilt_deg * M_PI / 180.0);
+  // cos(pi/2) is not exactly 0: a vertical plane's normal would fail "any tilt".
+  const double min_normal_z = config.max_tilt >= kHalfPi ? -1.0 : std::cos(config.max_tilt);
   const double max_z = world_T_body.translation().z() - config.min_depth;
   return tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, points.size(), 256), 0,

@@ -20,9 +20,9 @@ struct TreeParams {
 };
 
 // A point as a node keeps it for a later split: relative to the root voxel's corner, in float
-// (36 bytes instead of 96; well below a micrometre inside a voxel of a few metres). Every node
-// accumulates its moments from this rounded copy, so a node's fit is the same whether its points
-// arrived directly or were pushed down from a parent that split.
+// (40 bytes with its batch, instead of 96; well below a micrometre inside a voxel of a few metres).
+// Every node accumulates its moments from this rounded copy, so a node's fit is the same whether
+// its points arrived directly or were pushed down from a parent that split.
 struct StoredPoint {
   Eigen::Vector3f local;
   Eigen::Matrix<float, 6, 1> cov;  // packed upper triangle

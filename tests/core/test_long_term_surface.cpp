@@ -64,6 +64,37 @@ TEST_CASE("voxel map: a plane counts the scans that gave it points") {
   }
 }
 
+TEST_CASE("voxel map: a plane that splits keeps counting its scans in the child") {
+  // Few points per scan, so the young plane keeps its history and pushes it down when a wall
+  // enters its voxel: the floor child has then seen the two earlier scans, and counts on.
+  VoxelMap map(VoxelMapConfig{});
+  const auto floorScan = [](int scan) {
+    std::vector<PointWithCov> out;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        out.push_back({Eigen::Vector3d(0.1 + 0.1 * i + 0.01 * scan, 0.1 + 0.1 * j, 0.05), kCov});
+    return out;
+  };
+  map.insert(floorScan(0));
+  map.insert(floorScan(1));
+  std::vector<PointWithCov> wall;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      wall.push_back({Eigen::Vector3d(0.9, 0.55 + 0.1 * i, 0.55 + 0.1 * j), kCov});
+  map.insert(wall);
+  PointWithCov q;
+  q.point = Eigen::Vector3d(0.2, 0.2, 0.05);
+  q.cov = kCov;
+  std::optional<PlaneMatch> m = map.match(q);
+  REQUIRE(m);
+  CHECK(std::abs(m->plane.normal.z()) > 0.99);
+  CHECK(m->plane.scans == 2);
+  map.insert(floorScan(3));
+  m = map.match(q);
+  REQUIRE(m);
+  CHECK(m->plane.scans == 3);
+}
+
 TEST_CASE("long-term surfaces: unstable points on held ground become stable, nothing else") {
   const Eigen::Isometry3d sensor = sensorAt(1.9);
   const std::vector<RegistrationPoint> points = {
@@ -81,6 +112,32 @@ TEST_CASE("long-term surfaces: unstable points on held ground become stable, not
     CHECK(returnLongTermSurfaces(map, sensor, points, config, st) == 1);
     CHECK(st == std::vector<Stability>{Stability::kStable, Stability::kUnstable, Stability::kStable,
                                        Stability::kUnreliable});
+  }
+  SECTION("the residual gate: 2.5 sigmas off is out at max_sigma 2, in at 2.9") {
+    const VoxelMap map = mapOf(0.05, false, 3);
+    PointWithCov on;
+    on.point = Eigen::Vector3d(1.55, 1.45, 0.05);
+    on.cov = kCov;
+    const std::optional<PlaneMatch> m = map.match(on);
+    REQUIRE(m);
+    // The residual's sigma grows off the plane: step out until the point is 2.5 sigmas off.
+    Eigen::Vector3d off = on.point;
+    for (double d = 0; d < 0.1; d += 0.0005) {
+      PointWithCov q = on;
+      q.point = on.point + d * m->plane.normal;
+      const std::optional<PlaneMatch> mq = map.match(q);
+      if (mq && std::abs(mq->distance) >= 2.5 * mq->sigma) {
+        off = q.point;
+        break;
+      }
+    }
+    REQUIRE(off != on.point);
+    std::vector<RegistrationPoint> one = {bodyPoint(sensor, off)};
+    std::vector<Stability> s = {Stability::kUnstable};
+    CHECK(returnLongTermSurfaces(map, sensor, one, config, s) == 0);
+    LongTermSurfaceConfig wider;
+    wider.max_sigma = 2.9;  // below the map's own match gate (3)
+    CHECK(returnLongTermSurfaces(map, sensor, one, wider, s) == 1);
   }
   SECTION("a plane of one scan is the trace of one passage, not held ground") {
     const VoxelMap map = mapOf(0.05, false, 1);
@@ -113,7 +170,7 @@ TEST_CASE("long-term surfaces: unstable points on held ground become stable, not
     std::vector<Stability> one = {Stability::kUnstable};
     CHECK(returnLongTermSurfaces(map, sensorAt(3.5), on_wall, config, one) == 0);
     LongTermSurfaceConfig any_tilt;
-    any_tilt.max_tilt_deg = 90;
+    any_tilt.max_tilt = 1.5707963267948966;  // 90 deg: any plane, an exactly vertical one too
     CHECK(returnLongTermSurfaces(map, sensorAt(3.5), on_wall, any_tilt, one) == 1);
   }
   SECTION("sizes must agree") {

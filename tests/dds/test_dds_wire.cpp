@@ -124,6 +124,7 @@ TEST_CASE("stlio labels, map delta, snapshot and status round trip") {
   labels.facts.mapping_ms = 2.5;
   labels.facts.map_points = 123456789012;
   labels.facts.grown_points = 7;
+  labels.facts.long_term_points = 11;
   labels.facts.message = "hello";
   const dds::ScanLabelsMessage l = roundTrip(13, labels);
   CHECK(l.scan_index == 17);
@@ -132,6 +133,7 @@ TEST_CASE("stlio labels, map delta, snapshot and status round trip") {
   CHECK(l.labels == labels.labels);
   CHECK(l.facts.pose_time == labels.facts.pose_time);
   CHECK(l.facts.mapping_ms == 2.5);
+  CHECK(l.facts.long_term_points == 11);
   CHECK(l.facts.map_points == 123456789012);
   CHECK(l.facts.grown_points == 7);
   CHECK(l.facts.message == "hello");

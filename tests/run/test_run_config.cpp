@@ -267,7 +267,7 @@ TEST_CASE("consistency: and static_map: keys reach the config, bad values are er
           .lio.mapping.consistency.long_term;
   CHECK(lt.min_scans == 4);
   CHECK(lt.max_sigma == 1.5);
-  CHECK(lt.max_tilt_deg == 10);
+  CHECK(lt.max_tilt == Approx(10 * 3.14159265358979 / 180));
   CHECK(lt.min_depth == 0.5);
   CHECK(run::parseRunConfig("", "test").lio.mapping.consistency.long_term.min_scans == 2);
   CHECK_THAT(errorOf("consistency: {long_term_max_tilt_deg: 120}"),

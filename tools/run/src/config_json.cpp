@@ -87,7 +87,7 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
                                             : nlohmann::ordered_json(k.grow_distance)},
       {"long_term_min_scans", k.long_term.min_scans},
       {"long_term_max_sigma", k.long_term.max_sigma},
-      {"long_term_max_tilt_deg", k.long_term.max_tilt_deg},
+      {"long_term_max_tilt_deg", k.long_term.max_tilt * kRadToDeg},
       {"long_term_min_depth", k.long_term.min_depth},
       {"voxel_size", k.short_term.voxel_size},
       {"lifetime_seconds", k.short_term.lifetime_seconds},

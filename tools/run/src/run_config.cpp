@@ -236,10 +236,11 @@ void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
   }
   c.long_term.min_scans = m.integer("long_term_min_scans", c.long_term.min_scans, 0, 1000000);
   c.long_term.max_sigma = m.positive("long_term_max_sigma", c.long_term.max_sigma);
-  c.long_term.max_tilt_deg = m.positive("long_term_max_tilt_deg", c.long_term.max_tilt_deg);
-  if (c.long_term.max_tilt_deg > 90.0)
+  const double tilt_deg = m.positive("long_term_max_tilt_deg", c.long_term.max_tilt / kDegToRad);
+  if (tilt_deg > 90.0)
     throw ConfigError(m.where("long_term_max_tilt_deg") +
                       ": an angle from the vertical, at most 90");
+  c.long_term.max_tilt = tilt_deg * kDegToRad;
   c.long_term.min_depth = m.nonNegative("long_term_min_depth", c.long_term.min_depth);
   ShortTermStaticMapConfig& t = c.short_term;
   t.voxel_size = cellSize(m, "voxel_size", t.voxel_size);

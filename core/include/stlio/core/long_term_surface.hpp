@@ -10,24 +10,18 @@
 // in M_v that their later points lie on (the aperture problem), and with any plane the test
 // cost the VLP-16 street walk 12 points of DA.
 //
-// It changes the labels and the static map only, never the registration: giving these points
+// It changes the labels, M_scc and the static map only, never the registration: giving these points
 // residuals in the degenerate tunnel tilted the estimate a little every scan (pitch drift 0.9 ->
 // 1.4 deg over 60 s, error 0.2-0.3 -> 1.3-2.1 % of the path on four seeds).
 #include <Eigen/Geometry>
 #include <vector>
 
 #include "stlio/core/iekf_update.hpp"
+#include "stlio/core/long_term_surface_config.hpp"
 #include "stlio/core/stability_classifier.hpp"
 #include "stlio/core/voxel_map.hpp"
 
 namespace stlio {
-
-struct LongTermSurfaceConfig {
-  int min_scans = 2;           // Plane::scans the plane needs; 0: the test is off
-  double max_sigma = 2.0;      // |point-to-plane distance| at most this many residual sigmas
-  double max_tilt_deg = 25.0;  // the plane's normal within this of the vertical (world z)
-  double min_depth = 1.0;      // m: the point at least this far below the sensor
-};
 
 // Sets every kUnstable entry of `stability` whose point (body frame; at world_T_body, its
 // covariance rotated by it) lies on such a plane of `map` to kStable; returns how many.

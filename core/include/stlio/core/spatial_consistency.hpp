@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "stlio/core/dbscan.hpp"
-#include "stlio/core/long_term_surface.hpp"
+#include "stlio/core/long_term_surface_config.hpp"
 #include "stlio/core/short_term_static_map.hpp"
 #include "stlio/core/stability_classifier.hpp"
 
@@ -37,8 +37,8 @@ struct SpatialConsistencyConfig {
   // downsampling voxel (StaticMapping resolves it; spatialConsistencyCheck treats it as off).
   double grow_distance = -1.0;
   ShortTermStaticMapConfig short_term;  // M_scc
-  // Before the clustering (Lio only: it needs M_v): unstable points on long-held M_v planes
-  // return to STATIC.
+  // Before the clustering, applied by Lio and PosedMapping (they keep M_v; the check itself
+  // ignores it): unstable points on ground that M_v has held return to STATIC.
   LongTermSurfaceConfig long_term;
 };
 
