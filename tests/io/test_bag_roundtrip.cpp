@@ -229,3 +229,40 @@ TEST_CASE("bag errors name the file and the cause", "[io][bag]") {
   CHECK_THAT(thrownMessage<BagError>([&] { reader.read({"/lidar"}, none); }),
              Contains("no topic '/lidar'") && Contains("topics: /imu"));
 }
+
+TEST_CASE("a bag whose record framing is corrupt is refused before rosbag parses it", "[io][bag]") {
+  // roscpp's header parser trusts field lengths: under ASan a field longer than its header was a
+  // heap overflow (fuzz_ros1_bag). Each case is a version 2.0 magic and one broken record.
+  const auto le32 = [](uint32_t v) {
+    return std::string{static_cast<char>(v), static_cast<char>(v >> 8), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 24)};
+  };
+  const std::string magic = "#ROSBAG V2.0\n";
+  const std::string op = le32(4) + std::string("op=") + '\x03';
+  struct Case {
+    const char* what;
+    std::string bytes;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"field longer than its header", magic + le32(8) + le32(1024) + "op=\x03",
+       "a header field of 1024 bytes runs past its header"},
+      {"field without '='", magic + le32(8) + le32(4) + "op_x" + le32(0),
+       "a header field without '='"},
+      {"header past the file", magic + le32(4096) + op, "runs past the file"},
+      {"data past the file", magic + le32(8) + op + le32(100) + "abc",
+       "a record's data of 100 bytes runs past the file"},
+      {"cut-off data length", magic + le32(8) + op + "\x01", "data length is cut off"},
+  };
+  const std::string path = std::string(STLIO_TEST_DATA_DIR) + "/corrupt_framing.bag";
+  for (const Case& c : cases) {
+    INFO(c.what);
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << c.bytes;
+    }
+    const std::string message = thrownMessage<BagError>([&] { BagReader reader(path); });
+    CHECK_THAT(message, Catch::Contains(c.message) && Catch::Contains("byte 13"));
+  }
+  std::remove(path.c_str());
+}

@@ -19,6 +19,7 @@ add_library(stlio_io STATIC
   src/ros_livox_msg.cpp
   src/ros_convert.cpp
   src/bag_reader.cpp
+  src/bag_structure.cpp
   src/bag_writer.cpp
   src/tum.cpp
   src/pcd_write.cpp

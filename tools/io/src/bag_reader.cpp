@@ -8,6 +8,7 @@
 #include <set>
 #include <variant>
 
+#include "bag_structure.hpp"
 #include "ros_convert.hpp"
 #include "stlio/io/bag.hpp"
 
@@ -127,6 +128,7 @@ struct BagReader::Impl {
 
 BagReader::BagReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
+  checkBagFraming(path);  // before roscpp's header parser, which trusts the field lengths
   try {
     impl_->bag.open(path, rosbag::bagmode::Read);
   } catch (const std::exception& e) {

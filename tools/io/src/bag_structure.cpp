@@ -1,0 +1,119 @@
+#include "bag_structure.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <vector>
+
+#include "stlio/io/bag.hpp"
+
+namespace stlio::io {
+namespace {
+
+constexpr char kMagic[] = "#ROSBAG V2.0\n";
+constexpr size_t kMagicSize = sizeof(kMagic) - 1;
+constexpr uint8_t kChunkOp = 0x05;
+// A record header holds a few fields; a connection's holds its message definition, some kB.
+constexpr uint32_t kMaxHeader = 16u << 20;
+
+uint32_t le32(const uint8_t* p) {
+  return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 |
+         static_cast<uint32_t>(p[2]) << 16 | static_cast<uint32_t>(p[3]) << 24;
+}
+
+struct Fields {
+  uint8_t op = 0;
+  bool has_op = false;
+  std::string compression;
+};
+
+// The fields of one record header; throws on a field running past the header.
+Fields parseFields(const uint8_t* h, uint32_t size, const std::string& where) {
+  Fields f;
+  uint32_t pos = 0;
+  while (pos < size) {
+    if (size - pos < 4) throw BagError(where + ": a header field's length is cut off");
+    const uint32_t len = le32(h + pos);
+    pos += 4;
+    if (len > size - pos)
+      throw BagError(where + ": a header field of " + std::to_string(len) +
+                     " bytes runs past its header (" + std::to_string(size - pos) + " left)");
+    const auto* field = reinterpret_cast<const char*>(h + pos);
+    const void* eq = std::memchr(field, '=', len);
+    if (!eq) throw BagError(where + ": a header field without '='");
+    const size_t name_len = static_cast<const char*>(eq) - field;
+    const std::string name(field, name_len);
+    if (name == "op" && len - name_len - 1 == 1) {
+      f.op = h[pos + name_len + 1];
+      f.has_op = true;
+    } else if (name == "compression") {
+      f.compression.assign(field + name_len + 1, len - name_len - 1);
+    }
+    pos += len;
+  }
+  return f;
+}
+
+// Records framed in `data` (an uncompressed chunk's inside).
+void checkRecords(const uint8_t* data, uint64_t size, const std::string& where) {
+  uint64_t pos = 0;
+  while (pos < size) {
+    const std::string at = where + ", chunk byte " + std::to_string(pos);
+    if (size - pos < 4) throw BagError(at + ": a record is cut off");
+    const uint32_t header = le32(data + pos);
+    if (header > size - pos - 4) throw BagError(at + ": a record header runs past the chunk");
+    parseFields(data + pos + 4, header, at);
+    pos += 4 + header;
+    if (size - pos < 4) throw BagError(at + ": a record's data length is cut off");
+    const uint32_t len = le32(data + pos);
+    if (len > size - pos - 4) throw BagError(at + ": a record's data runs past the chunk");
+    pos += 4 + static_cast<uint64_t>(len);
+  }
+}
+
+}  // namespace
+
+void checkBagFraming(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // rosbag names the cause
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<uint64_t>(in.tellg());
+  in.seekg(0);
+  char magic[kMagicSize];
+  if (!in.read(magic, kMagicSize) || std::memcmp(magic, kMagic, kMagicSize) != 0) return;
+  uint64_t pos = kMagicSize;
+  std::vector<uint8_t> buf;
+  while (pos < file_size) {
+    const std::string where = "bag '" + path + "', byte " + std::to_string(pos);
+    uint8_t len4[4];
+    if (file_size - pos < 4 || !in.read(reinterpret_cast<char*>(len4), 4))
+      throw BagError(where + ": a record is cut off");
+    const uint32_t header = le32(len4);
+    if (header > kMaxHeader || header > file_size - pos - 4)
+      throw BagError(where + ": a record header of " + std::to_string(header) +
+                     " bytes runs past the file or is implausibly large");
+    buf.resize(header);
+    if (!in.read(reinterpret_cast<char*>(buf.data()), header))
+      throw BagError(where + ": cannot read a record header");
+    const Fields f = parseFields(buf.data(), header, where);
+    pos += 4 + header;
+    if (file_size - pos < 4 || !in.read(reinterpret_cast<char*>(len4), 4))
+      throw BagError(where + ": a record's data length is cut off");
+    const uint32_t len = le32(len4);
+    pos += 4;
+    if (len > file_size - pos)
+      throw BagError(where + ": a record's data of " + std::to_string(len) +
+                     " bytes runs past the file");
+    if (f.has_op && f.op == kChunkOp && f.compression == "none") {
+      buf.resize(len);
+      if (!in.read(reinterpret_cast<char*>(buf.data()), len))
+        throw BagError(where + ": cannot read a chunk");
+      checkRecords(buf.data(), len, where);
+    } else {
+      in.seekg(static_cast<std::streamoff>(pos + len));
+    }
+    pos += len;
+  }
+}
+
+}  // namespace stlio::io
