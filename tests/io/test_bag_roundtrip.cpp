@@ -254,6 +254,8 @@ TEST_CASE("a bag whose record framing is corrupt is refused before rosbag parses
        "a record's data of 100 bytes runs past the file"},
       {"cut-off data length", magic + le32(8) + op + "\x01", "data length is cut off"},
   };
+  // rosbag reads "#ROS%s V%d.%d": this first line is version 2.0 to it too.
+  const std::string odd_magic = "#ROSBAGbase#ROSBAG V2.0\n";
   const std::string path = std::string(STLIO_TEST_DATA_DIR) + "/corrupt_framing.bag";
   for (const Case& c : cases) {
     INFO(c.what);
@@ -264,5 +266,11 @@ TEST_CASE("a bag whose record framing is corrupt is refused before rosbag parses
     const std::string message = thrownMessage<BagError>([&] { BagReader reader(path); });
     CHECK_THAT(message, Catch::Contains(c.message) && Catch::Contains("byte 13"));
   }
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << odd_magic + le32(8) + le32(1024) + "op=\x03";
+  }
+  CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+             Catch::Contains("runs past its header") && Catch::Contains("byte 24"));
   std::remove(path.c_str());
 }

@@ -1,6 +1,7 @@
 #include "bag_structure.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <vector>
@@ -10,8 +11,9 @@
 namespace stlio::io {
 namespace {
 
-constexpr char kMagic[] = "#ROSBAG V2.0\n";
-constexpr size_t kMagicSize = sizeof(kMagic) - 1;
+// rosbag reads the version line with sscanf("#ROS%s V%d.%d"), so "#ROSBAG V2.0" is not the only
+// first line it takes as version 2.0: the records start after whatever line it accepts.
+constexpr size_t kMaxVersionLine = 4096;
 constexpr uint8_t kChunkOp = 0x05;
 // A record header holds a few fields; a connection's holds its message definition, some kB.
 constexpr uint32_t kMaxHeader = 16u << 20;
@@ -79,9 +81,14 @@ void checkBagFraming(const std::string& path) {
   in.seekg(0, std::ios::end);
   const auto file_size = static_cast<uint64_t>(in.tellg());
   in.seekg(0);
-  char magic[kMagicSize];
-  if (!in.read(magic, kMagicSize) || std::memcmp(magic, kMagic, kMagicSize) != 0) return;
-  uint64_t pos = kMagicSize;
+  std::string line;
+  if (!std::getline(in, line) || in.eof() || line.size() > kMaxVersionLine) return;
+  std::vector<char> name(line.size() + 1);
+  int major = 0, minor = 0;
+  if (std::sscanf(line.c_str(), "#ROS%s V%d.%d", name.data(), &major, &minor) != 3 ||
+      major * 100 + minor != 200)
+    return;  // not a version 2.0 bag: rosbag's own error (or its 1.2 reader)
+  uint64_t pos = line.size() + 1;
   std::vector<uint8_t> buf;
   while (pos < file_size) {
     const std::string where = "bag '" + path + "', byte " + std::to_string(pos);
