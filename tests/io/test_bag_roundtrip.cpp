@@ -272,5 +272,29 @@ TEST_CASE("a bag whose record framing is corrupt is refused before rosbag parses
   }
   CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
              Catch::Contains("runs past its header") && Catch::Contains("byte 24"));
+
+  // An index entry must point at a record of the chunk before it (rosbag reads there blindly).
+  const std::string inner = le32(8) + le32(4) + "op=\x02" + le32(0);
+  const std::string chunk_header = le32(4) + "op=\x05" + le32(16) + "compression=none" + le32(9) +
+                                   "size=" + le32(static_cast<uint32_t>(inner.size()));
+  const std::string chunk = le32(static_cast<uint32_t>(chunk_header.size())) + chunk_header +
+                            le32(static_cast<uint32_t>(inner.size())) + inner;
+  const std::string index_header = le32(4) + "op=\x04" + le32(10) + "count=" + le32(1);
+  const auto indexTo = [&](uint32_t offset) {
+    return le32(static_cast<uint32_t>(index_header.size())) + index_header + le32(12) + le32(1) +
+           le32(0) + le32(offset);
+  };
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << magic + chunk + indexTo(7);
+  }
+  CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+             Catch::Contains("an index entry points to chunk offset 7"));
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << magic + chunk + indexTo(0);  // framed right: whatever rosbag says, not this
+  }
+  CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+             !Catch::Contains("index entry"));
   std::remove(path.c_str());
 }

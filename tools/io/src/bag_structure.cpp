@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
+#include <set>
 #include <vector>
 
 #include "stlio/io/bag.hpp"
@@ -15,6 +17,8 @@ namespace {
 // first line it takes as version 2.0: the records start after whatever line it accepts.
 constexpr size_t kMaxVersionLine = 4096;
 constexpr uint8_t kChunkOp = 0x05;
+constexpr uint8_t kIndexDataOp = 0x04;
+constexpr uint32_t kIndexEntrySize = 12;  // sec, nsec, offset into the chunk
 // A record header holds a few fields; a connection's holds its message definition, some kB.
 constexpr uint32_t kMaxHeader = 16u << 20;
 
@@ -27,6 +31,7 @@ struct Fields {
   uint8_t op = 0;
   bool has_op = false;
   std::string compression;
+  std::optional<uint32_t> size, count;  // a chunk's uncompressed size; an index's entry count
 };
 
 // The fields of one record header; throws on a field running past the header.
@@ -50,16 +55,20 @@ Fields parseFields(const uint8_t* h, uint32_t size, const std::string& where) {
       f.has_op = true;
     } else if (name == "compression") {
       f.compression.assign(field + name_len + 1, len - name_len - 1);
+    } else if ((name == "size" || name == "count") && len - name_len - 1 == 4) {
+      (name == "size" ? f.size : f.count) = le32(h + pos + name_len + 1);
     }
     pos += len;
   }
   return f;
 }
 
-// Records framed in `data` (an uncompressed chunk's inside).
-void checkRecords(const uint8_t* data, uint64_t size, const std::string& where) {
+// Records framed in `data` (an uncompressed chunk's inside); their start offsets into `starts`.
+void checkRecords(const uint8_t* data, uint64_t size, const std::string& where,
+                  std::set<uint64_t>& starts) {
   uint64_t pos = 0;
   while (pos < size) {
+    starts.insert(pos);
     const std::string at = where + ", chunk byte " + std::to_string(pos);
     if (size - pos < 4) throw BagError(at + ": a record is cut off");
     const uint32_t header = le32(data + pos);
@@ -90,6 +99,11 @@ void checkBagFraming(const std::string& path) {
     return;  // not a version 2.0 bag: rosbag's own error (or its 1.2 reader)
   uint64_t pos = line.size() + 1;
   std::vector<uint8_t> buf;
+  // The chunk that index data records refer to (they follow it): rosbag reads a message at an
+  // index entry's offset into the chunk without checking it.
+  std::optional<uint32_t> chunk_size;
+  std::set<uint64_t> chunk_starts;  // record offsets, for an uncompressed chunk
+  bool chunk_uncompressed = false;
   while (pos < file_size) {
     const std::string where = "bag '" + path + "', byte " + std::to_string(pos);
     uint8_t len4[4];
@@ -111,11 +125,30 @@ void checkBagFraming(const std::string& path) {
     if (len > file_size - pos)
       throw BagError(where + ": a record's data of " + std::to_string(len) +
                      " bytes runs past the file");
-    if (f.has_op && f.op == kChunkOp && f.compression == "none") {
+    if (f.has_op && f.op == kChunkOp) {
+      if (!f.size) throw BagError(where + ": a chunk without its size");
+      chunk_size = f.size;
+      chunk_starts.clear();
+      chunk_uncompressed = f.compression == "none";
+    }
+    if (f.has_op && (f.op == kIndexDataOp || (f.op == kChunkOp && chunk_uncompressed))) {
       buf.resize(len);
       if (!in.read(reinterpret_cast<char*>(buf.data()), len))
-        throw BagError(where + ": cannot read a chunk");
-      checkRecords(buf.data(), len, where);
+        throw BagError(where + ": cannot read a record's data");
+      if (f.op == kChunkOp) {
+        if (len != *chunk_size) throw BagError(where + ": an uncompressed chunk's size disagrees");
+        checkRecords(buf.data(), len, where, chunk_starts);
+      } else {
+        if (!f.count || static_cast<uint64_t>(*f.count) * kIndexEntrySize != len)
+          throw BagError(where + ": an index's entry count disagrees with its length");
+        for (uint32_t k = 0; k < *f.count; ++k) {
+          const uint32_t offset = le32(buf.data() + k * kIndexEntrySize + 8);
+          if (!chunk_size || offset >= *chunk_size ||
+              (chunk_uncompressed && chunk_starts.count(offset) == 0))
+            throw BagError(where + ": an index entry points to chunk offset " +
+                           std::to_string(offset) + ", where no record starts");
+        }
+      }
     } else {
       in.seekg(static_cast<std::streamoff>(pos + len));
     }
