@@ -290,6 +290,14 @@ TEST_CASE("a bag whose record framing is corrupt is refused before rosbag parses
   }
   CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
              Catch::Contains("an index entry points to chunk offset 7"));
+  // rosbag seeks to the file header's index_pos and parses a record header there.
+  {
+    const std::string fields = le32(4) + "op=\x03" + le32(18) + "index_pos=" + le32(5) + le32(0);
+    std::ofstream out(path, std::ios::binary);
+    out << magic + le32(static_cast<uint32_t>(fields.size())) + fields + le32(0);
+  }
+  CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+             Catch::Contains("the index position 5 is not the start of a record"));
   {
     std::ofstream out(path, std::ios::binary);
     out << magic + chunk + indexTo(0);  // framed right: whatever rosbag says, not this

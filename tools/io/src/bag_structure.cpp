@@ -32,7 +32,11 @@ struct Fields {
   bool has_op = false;
   std::string compression;
   std::optional<uint32_t> size, count;  // a chunk's uncompressed size; an index's entry count
+  // Where rosbag seeks to: the file header's index, a chunk info's chunk.
+  std::optional<uint64_t> index_pos, chunk_pos;
 };
+
+uint64_t le64(const uint8_t* p) { return le32(p) | static_cast<uint64_t>(le32(p + 4)) << 32; }
 
 // The fields of one record header; throws on a field running past the header.
 Fields parseFields(const uint8_t* h, uint32_t size, const std::string& where) {
@@ -57,6 +61,8 @@ Fields parseFields(const uint8_t* h, uint32_t size, const std::string& where) {
       f.compression.assign(field + name_len + 1, len - name_len - 1);
     } else if ((name == "size" || name == "count") && len - name_len - 1 == 4) {
       (name == "size" ? f.size : f.count) = le32(h + pos + name_len + 1);
+    } else if ((name == "index_pos" || name == "chunk_pos") && len - name_len - 1 == 8) {
+      (name == "index_pos" ? f.index_pos : f.chunk_pos) = le64(h + pos + name_len + 1);
     }
     pos += len;
   }
@@ -104,7 +110,9 @@ void checkBagFraming(const std::string& path) {
   std::optional<uint32_t> chunk_size;
   std::set<uint64_t> chunk_starts;  // record offsets, for an uncompressed chunk
   bool chunk_uncompressed = false;
+  std::set<uint64_t> record_starts, chunk_records, seek_targets, chunk_targets;
   while (pos < file_size) {
+    record_starts.insert(pos);
     const std::string where = "bag '" + path + "', byte " + std::to_string(pos);
     uint8_t len4[4];
     if (file_size - pos < 4 || !in.read(reinterpret_cast<char*>(len4), 4))
@@ -117,6 +125,9 @@ void checkBagFraming(const std::string& path) {
     if (!in.read(reinterpret_cast<char*>(buf.data()), header))
       throw BagError(where + ": cannot read a record header");
     const Fields f = parseFields(buf.data(), header, where);
+    if (f.index_pos) seek_targets.insert(*f.index_pos);
+    if (f.chunk_pos) chunk_targets.insert(*f.chunk_pos);
+    if (f.has_op && f.op == kChunkOp) chunk_records.insert(pos);
     pos += 4 + header;
     if (file_size - pos < 4 || !in.read(reinterpret_cast<char*>(len4), 4))
       throw BagError(where + ": a record's data length is cut off");
@@ -153,6 +164,17 @@ void checkBagFraming(const std::string& path) {
       in.seekg(static_cast<std::streamoff>(pos + len));
     }
     pos += len;
+  }
+  // rosbag seeks to these and parses what it finds there as a record header.
+  for (uint64_t target : seek_targets) {
+    if (target != file_size && record_starts.count(target) == 0)
+      throw BagError("bag '" + path + "': the index position " + std::to_string(target) +
+                     " is not the start of a record");
+  }
+  for (uint64_t target : chunk_targets) {
+    if (chunk_records.count(target) == 0)
+      throw BagError("bag '" + path + "': a chunk position " + std::to_string(target) +
+                     " is not the start of a chunk");
   }
 }
 
