@@ -38,20 +38,22 @@ struct Fields {
 
 uint64_t le64(const uint8_t* p) { return le32(p) | static_cast<uint64_t>(le32(p + 4)) << 32; }
 
-// The fields of one record header; throws on a field running past the header.
-Fields parseFields(const uint8_t* h, uint32_t size, const std::string& where) {
+// The fields of one record header; throws on a field running past the header. `where()` names
+// the record: built only for an error, as a bag has millions of records.
+template <class Where>
+Fields parseFields(const uint8_t* h, uint32_t size, const Where& where) {
   Fields f;
   uint32_t pos = 0;
   while (pos < size) {
-    if (size - pos < 4) throw BagError(where + ": a header field's length is cut off");
+    if (size - pos < 4) throw BagError(where() + ": a header field's length is cut off");
     const uint32_t len = le32(h + pos);
     pos += 4;
     if (len > size - pos)
-      throw BagError(where + ": a header field of " + std::to_string(len) +
+      throw BagError(where() + ": a header field of " + std::to_string(len) +
                      " bytes runs past its header (" + std::to_string(size - pos) + " left)");
     const auto* field = reinterpret_cast<const char*>(h + pos);
     const void* eq = std::memchr(field, '=', len);
-    if (!eq) throw BagError(where + ": a header field without '='");
+    if (!eq) throw BagError(where() + ": a header field without '='");
     const size_t name_len = static_cast<const char*>(eq) - field;
     const std::string name(field, name_len);
     if (name == "op" && len - name_len - 1 == 1) {
@@ -70,20 +72,22 @@ Fields parseFields(const uint8_t* h, uint32_t size, const std::string& where) {
 }
 
 // Records framed in `data` (an uncompressed chunk's inside); their start offsets into `starts`.
-void checkRecords(const uint8_t* data, uint64_t size, const std::string& where,
+template <class Where>
+void checkRecords(const uint8_t* data, uint64_t size, const Where& where,
                   std::set<uint64_t>& starts) {
   uint64_t pos = 0;
   while (pos < size) {
     starts.insert(pos);
-    const std::string at = where + ", chunk byte " + std::to_string(pos);
-    if (size - pos < 4) throw BagError(at + ": a record is cut off");
+    const uint64_t start = pos;
+    const auto at = [&] { return where() + ", chunk byte " + std::to_string(start); };
+    if (size - pos < 4) throw BagError(at() + ": a record is cut off");
     const uint32_t header = le32(data + pos);
-    if (header > size - pos - 4) throw BagError(at + ": a record header runs past the chunk");
+    if (header > size - pos - 4) throw BagError(at() + ": a record header runs past the chunk");
     parseFields(data + pos + 4, header, at);
     pos += 4 + header;
-    if (size - pos < 4) throw BagError(at + ": a record's data length is cut off");
+    if (size - pos < 4) throw BagError(at() + ": a record's data length is cut off");
     const uint32_t len = le32(data + pos);
-    if (len > size - pos - 4) throw BagError(at + ": a record's data runs past the chunk");
+    if (len > size - pos - 4) throw BagError(at() + ": a record's data runs past the chunk");
     pos += 4 + static_cast<uint64_t>(len);
   }
 }
@@ -113,31 +117,32 @@ void checkBagFraming(const std::string& path) {
   std::set<uint64_t> record_starts, chunk_records, seek_targets, chunk_targets;
   while (pos < file_size) {
     record_starts.insert(pos);
-    const std::string where = "bag '" + path + "', byte " + std::to_string(pos);
+    const uint64_t start = pos;
+    const auto where = [&] { return "bag '" + path + "', byte " + std::to_string(start); };
     uint8_t len4[4];
     if (file_size - pos < 4 || !in.read(reinterpret_cast<char*>(len4), 4))
-      throw BagError(where + ": a record is cut off");
+      throw BagError(where() + ": a record is cut off");
     const uint32_t header = le32(len4);
     if (header > kMaxHeader || header > file_size - pos - 4)
-      throw BagError(where + ": a record header of " + std::to_string(header) +
+      throw BagError(where() + ": a record header of " + std::to_string(header) +
                      " bytes runs past the file or is implausibly large");
     buf.resize(header);
     if (!in.read(reinterpret_cast<char*>(buf.data()), header))
-      throw BagError(where + ": cannot read a record header");
+      throw BagError(where() + ": cannot read a record header");
     const Fields f = parseFields(buf.data(), header, where);
     if (f.index_pos) seek_targets.insert(*f.index_pos);
     if (f.chunk_pos) chunk_targets.insert(*f.chunk_pos);
     if (f.has_op && f.op == kChunkOp) chunk_records.insert(pos);
     pos += 4 + header;
     if (file_size - pos < 4 || !in.read(reinterpret_cast<char*>(len4), 4))
-      throw BagError(where + ": a record's data length is cut off");
+      throw BagError(where() + ": a record's data length is cut off");
     const uint32_t len = le32(len4);
     pos += 4;
     if (len > file_size - pos)
-      throw BagError(where + ": a record's data of " + std::to_string(len) +
+      throw BagError(where() + ": a record's data of " + std::to_string(len) +
                      " bytes runs past the file");
     if (f.has_op && f.op == kChunkOp) {
-      if (!f.size) throw BagError(where + ": a chunk without its size");
+      if (!f.size) throw BagError(where() + ": a chunk without its size");
       chunk_size = f.size;
       chunk_starts.clear();
       chunk_uncompressed = f.compression == "none";
@@ -145,18 +150,19 @@ void checkBagFraming(const std::string& path) {
     if (f.has_op && (f.op == kIndexDataOp || (f.op == kChunkOp && chunk_uncompressed))) {
       buf.resize(len);
       if (!in.read(reinterpret_cast<char*>(buf.data()), len))
-        throw BagError(where + ": cannot read a record's data");
+        throw BagError(where() + ": cannot read a record's data");
       if (f.op == kChunkOp) {
-        if (len != *chunk_size) throw BagError(where + ": an uncompressed chunk's size disagrees");
+        if (len != *chunk_size)
+          throw BagError(where() + ": an uncompressed chunk's size disagrees");
         checkRecords(buf.data(), len, where, chunk_starts);
       } else {
         if (!f.count || static_cast<uint64_t>(*f.count) * kIndexEntrySize != len)
-          throw BagError(where + ": an index's entry count disagrees with its length");
+          throw BagError(where() + ": an index's entry count disagrees with its length");
         for (uint32_t k = 0; k < *f.count; ++k) {
           const uint32_t offset = le32(buf.data() + k * kIndexEntrySize + 8);
           if (!chunk_size || offset >= *chunk_size ||
               (chunk_uncompressed && chunk_starts.count(offset) == 0))
-            throw BagError(where + ": an index entry points to chunk offset " +
+            throw BagError(where() + ": an index entry points to chunk offset " +
                            std::to_string(offset) + ", where no record starts");
         }
       }
