@@ -137,8 +137,7 @@ struct Lio::Impl {
     std::vector<PointWithCov> keep;
     keep.reserve(world.size());
     for (size_t i = 0; i < world.size(); ++i)
-      if (st[i] == Stability::kStable || (st[i] == Stability::kUnreliable && dyn.map_unreliable))
-        keep.push_back(world[i]);
+      if (entersLongTermMap(st[i], dyn)) keep.push_back(world[i]);
     map.insert(keep);
     std::vector<Eigen::Vector3d> world_points(world.size());
     for (size_t i = 0; i < world.size(); ++i) world_points[i] = world[i].point;

@@ -37,9 +37,7 @@ struct PosedMapping::Impl {
     std::vector<PointWithCov> keep;
     keep.reserve(reg.size());
     for (size_t i = 0; i < reg.size(); ++i) {
-      if (st[i] != Stability::kStable &&
-          !(st[i] == Stability::kUnreliable && config.dynamic.map_unreliable))
-        continue;
+      if (!entersLongTermMap(st[i], config.dynamic)) continue;
       keep.push_back({pose * reg[i].body, R * reg[i].body_cov * R.transpose()});
     }
     map.insert(keep);

@@ -48,6 +48,11 @@ struct DynamicConfig {
   StabilityConfig stability;
 };
 
+// Whether a point of this stability enters the long-term map M_v (Lio's, and PosedMapping's copy).
+inline bool entersLongTermMap(Stability s, const DynamicConfig& config) {
+  return s == Stability::kStable || (s == Stability::kUnreliable && config.map_unreliable);
+}
+
 class DynamicDetector {
  public:
   explicit DynamicDetector(const DynamicConfig& config);
