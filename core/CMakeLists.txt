@@ -33,6 +33,7 @@ add_library(stlio_core STATIC
   src/static_mapping.cpp
   src/long_term_surface.cpp
   src/registration_points.cpp
+  src/tracking_health.cpp
   ${STLIO_VOXEL_MAP_SOURCES}
 )
 target_include_directories(stlio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -20,13 +20,16 @@ namespace {
 
 using namespace stlio;
 
-void log(const std::string& text) { std::cerr << "stliod: " << text << std::endl; }
+// One write per line: the pipeline's input checks log from two threads.
+void log(const std::string& text) { std::cerr << ("stliod: " + text + "\n") << std::flush; }
 
 daemon::PipelineConfig pipelineConfig(const daemon::DaemonConfig& c) {
   daemon::PipelineConfig p;
   p.lio = c.sensor.lio;
   p.decode = c.sensor.input.decode;
   p.accel_unit = c.sensor.input.accel_unit;
+  p.limits = c.sensor.input.limits;
+  p.log = log;
   p.imu_queue = static_cast<size_t>(c.queues.imu);
   p.cloud_queue = static_cast<size_t>(c.queues.clouds);
   p.scan_queue = static_cast<size_t>(c.queues.scans);

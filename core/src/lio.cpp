@@ -39,6 +39,8 @@ const char* toString(LioState state) {
       return "tracking";
     case LioState::kDegraded:
       return "degraded";
+    case LioState::kLost:
+      return "lost";
   }
   return "?";
 }
@@ -51,13 +53,15 @@ struct Lio::Impl {
   VoxelDownsampler downsampler;
   StaticMapping mapping;  // SCC, M_scc and the static map
   FilterState state;
+  FilterState last_good;  // the state after the last scan whose state was finite
+  TrackingHealth health;
   bool initialised = false;
   std::deque<ImuSample> imu;  // front: the last sample at or before state.time once initialised
   std::deque<Scan> scans;
   uint64_t ignored_imu = 0;
 
   explicit Impl(const LioConfig& c)
-      : config(c), map(c.map), detector(c.dynamic), mapping(c.mapping) {
+      : config(c), map(c.map), detector(c.dynamic), mapping(c.mapping), health(c.health) {
     noise.gyro = c.gyro_noise;
     noise.accel = c.accel_noise;
     noise.gyro_bias_walk = c.gyro_bias_walk;
@@ -88,6 +92,10 @@ struct Lio::Impl {
     state.gyro_bias = init.gyro_bias;
     state.gravity = Eigen::Vector3d(0, 0, -kStandardGravity * init.accel_scale);
     state.cov = initialCovariance();
+    if (!isFinite(state)) {
+      result.message = "IMU initialisation failed: the IMU window gives a non-finite state";
+      return false;
+    }
     if (!init.stationary) {
       state.cov.block<3, 3>(err::kGyroBias, err::kGyroBias) *= 1e4;  // bias unknown
       state.cov.block<3, 3>(err::kVel, err::kVel) *= 1e4;            // moving at an unknown speed
@@ -101,10 +109,13 @@ struct Lio::Impl {
     return true;
   }
 
-  std::vector<MotionSegment> propagateTo(double t) {
+  // Also gives the longest IMU sample interval crossed, in `imu_gap`.
+  std::vector<MotionSegment> propagateTo(double t, double& imu_gap) {
     std::vector<MotionSegment> segments;
+    imu_gap = 0;
     while (imu.size() > 1 && imu[1].time <= state.time) imu.pop_front();
     while (imu.size() > 1 && state.time < t) {
+      imu_gap = std::max(imu_gap, imu[1].time - imu[0].time);
       segments.push_back(propagate(state, imu[0], imu[1], noise, t));
       if (imu[1].time <= t) imu.pop_front();
     }
@@ -154,8 +165,19 @@ struct Lio::Impl {
     if (first && !initialise(result)) return result;
 
     auto t0 = Clock::now();
-    const std::vector<MotionSegment> segments =
-        first ? std::vector<MotionSegment>{} : propagateTo(scan.end_time);
+    TrackingHealth::Scan facts;
+    facts.start_time = scan.start_time;
+    facts.end_time = scan.end_time;
+    std::vector<MotionSegment> segments;
+    if (!first) segments = propagateTo(scan.end_time, facts.imu_gap);
+    if (facts.imu_gap > config.health.max_imu_gap)
+      inflateForImuGap(state, facts.imu_gap, config.health);
+    // A state the IMU drove to Inf / NaN must not reach the points or the maps.
+    if (!isFinite(state)) {
+      state = resetToLastGood(last_good, scan.end_time, config.health);
+      segments.clear();  // no motion compensation: the IMU of this scan is not trusted
+      facts.was_reset = true;
+    }
     result.times.propagate = msSince(t0);
 
     t0 = Clock::now();
@@ -214,8 +236,15 @@ struct Lio::Impl {
       options.convergence_rotation = config.convergence_rotation;
       options.convergence_translation = config.convergence_translation;
       options.min_matches = config.min_matches;
+      const FilterState prior = state;
       const IekfResult r = iekfUpdate(state, reg, map, options, selector);
       registered = true;
+      facts.updated = r.updated;
+      if (!isFinite(state)) {
+        state = prior;
+        facts.updated = false;
+        facts.was_reset = true;
+      }
       result.iterations = r.iterations;
       result.matched_points = r.matched;
       result.degeneracy_rotation = r.degeneracy_rotation;
@@ -229,6 +258,14 @@ struct Lio::Impl {
       }
     }
     result.times.registration = msSince(t0) - (stability_ms - stability_before_registration);
+    last_good = state;
+    const TrackingHealth::Report health_report = health.assess(facts);
+    if (health_report.verdict == TrackingHealth::Verdict::kLost)
+      result.state = LioState::kLost;
+    else if (health_report.verdict == TrackingHealth::Verdict::kDegraded)
+      result.state = LioState::kDegraded;
+    if (!health_report.message.empty())
+      result.message += (result.message.empty() ? "" : "; ") + health_report.message;
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = state.rotation;
     pose.translation() = state.position;

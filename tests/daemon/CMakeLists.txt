@@ -5,7 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 set(STLIO_DAEMON_TEST_ENV
     "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 stlio_add_test(test_daemon_pipeline
-  SOURCES test_pipeline.cpp test_daemon_config.cpp ../run/run_test_data.cpp
+  SOURCES test_pipeline.cpp test_input_checks.cpp test_daemon_config.cpp ../run/run_test_data.cpp
   LIBS stlio_daemon stlio_sim stlio_io TBB::tbb)
 
 stlio_add_test(test_daemon_e2e

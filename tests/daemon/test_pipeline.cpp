@@ -82,6 +82,7 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
   // Nothing dropped: this case is about order (the clouds may run far ahead of the IMU here).
   config.cloud_queue = config.scan_queue = 1024;
   config.max_lag = 1e9;
+  config.limits.max_clock_offset = 1e9;  // nor refused for running ahead of the IMU
   // Serial reference: the estimator fed in bag order on this thread.
   std::vector<ScanResult> serial;
   {

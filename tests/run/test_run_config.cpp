@@ -167,6 +167,37 @@ map: {max_layer: 2, max_voxels: 5000}
   CHECK(q.lio.body_T_lidar.rotation().isApprox(c.lio.body_T_lidar.rotation(), 1e-12));
 }
 
+TEST_CASE("health: and the input limits reach the config in its units; bad values name the key") {
+  const run::RunConfig c = run::parseRunConfig(R"(
+input: {max_cloud_points: 500000, max_stamp_jump: 2, max_clock_offset: 0.3,
+        imu_accel_range_g: 8, imu_gyro_range_deg: 500}
+health: {max_imu_gap: 0.05, max_scan_gap: 0.5, lost_after: 3, gap_rotation_rate_deg: 90,
+         gap_acceleration: 0}
+)",
+                                               "inline");
+  CHECK(c.input.limits.max_cloud_points == 500000);
+  CHECK(c.input.limits.max_stamp_jump == 2);
+  CHECK(c.input.limits.max_clock_offset == Approx(0.3));
+  CHECK(c.input.limits.imu_accel_range == Approx(8 * 9.80665));
+  CHECK(c.input.limits.imu_gyro_range == Approx(500 * kPi / 180));
+  CHECK(c.lio.health.max_imu_gap == Approx(0.05));
+  CHECK(c.lio.health.max_scan_gap == Approx(0.5));
+  CHECK(c.lio.health.lost_after == 3);
+  CHECK(c.lio.health.gap_rotation_rate == Approx(kPi / 2));
+  CHECK(c.lio.health.gap_acceleration == 0);
+  const run::RunConfig d = run::parseRunConfig("name: x", "inline");
+  CHECK(d.lio.health.max_imu_gap == HealthConfig{}.max_imu_gap);
+  CHECK(d.input.limits.max_cloud_points == run::InputLimits{}.max_cloud_points);
+
+  CHECK_THAT(errorOf("health: {lost_after: 0}"), Catch::Contains("health.lost_after"));
+  CHECK_THAT(errorOf("health: {gap_acceleration: -1}"), Catch::Contains("health.gap_acceleration"));
+  CHECK_THAT(errorOf("health: {max_imu_gaps: 1}"), Catch::Contains("health.max_imu_gaps"));
+  CHECK_THAT(errorOf("input: {max_cloud_points: 0}"), Catch::Contains("input.max_cloud_points"));
+  CHECK_THAT(errorOf("input: {max_clock_offset: -1}"), Catch::Contains("input.max_clock_offset"));
+  CHECK_THAT(errorOf("input: {imu_gyro_range_deg: 0}"),
+             Catch::Contains("input.imu_gyro_range_deg"));
+}
+
 TEST_CASE("unknown keys are errors naming the key path") {
   CHECK_THAT(errorOf("map: {voxel_sise: 1.0}"), Catch::Contains("map.voxel_sise") &&
                                                     Catch::Contains("unknown key") &&

@@ -9,9 +9,9 @@ namespace {
   X(undistort_ms, times.undistort)                                                                \
   X(downsample_ms, times.downsample)                                                              \
   X(stability_ms, times.stability)                                                                \
-  X(registration_ms, times.registration) X(map_update_ms, times.map_update)                       \
-      X(mapping_ms, times.mapping) X(total_ms, times.total) X(                                    \
-          downsampled_points, downsampled_points) X(matched_points, matched_points)               \
+  X(registration_ms, times.registration)                                                          \
+  X(map_update_ms, times.map_update) X(mapping_ms, times.mapping) X(total_ms, times.total)        \
+      X(downsampled_points, downsampled_points) X(matched_points, matched_points)                 \
           X(iterations, iterations) X(degeneracy_rotation, degeneracy_rotation) X(                \
               degeneracy_position, degeneracy_position) X(condition_rotation, condition_rotation) \
               X(condition_position, condition_position) X(stable, stability.stable)               \
@@ -59,6 +59,8 @@ TrackingState trackingState(LioState s) {
       return TrackingState::kTracking;
     case LioState::kDegraded:
       return TrackingState::kDegraded;
+    case LioState::kLost:
+      return TrackingState::kLost;
   }
   return TrackingState::kLost;
 }
@@ -69,9 +71,12 @@ LioState lioState(TrackingState s) {
       return LioState::kInitialising;
     case TrackingState::kTracking:
       return LioState::kTracking;
-    default:
+    case TrackingState::kDegraded:
       return LioState::kDegraded;
+    case TrackingState::kLost:
+      return LioState::kLost;
   }
+  return LioState::kLost;
 }
 
 const char* toString(TrackingState s) {

@@ -12,8 +12,9 @@ namespace {
   X(propagate_ms)                                                                                  \
   X(undistort_ms)                                                                                  \
   X(downsample_ms)                                                                                 \
-  X(stability_ms) X(registration_ms) X(map_update_ms) X(mapping_ms) X(total_ms) X(decode_ms)       \
-      X(latency_ms) X(downsampled_points) X(matched_points) X(iterations) X(degeneracy_rotation)   \
+  X(stability_ms)                                                                                  \
+  X(registration_ms) X(map_update_ms) X(mapping_ms) X(total_ms) X(decode_ms) X(latency_ms)         \
+      X(downsampled_points) X(matched_points) X(iterations) X(degeneracy_rotation)                 \
           X(degeneracy_position) X(condition_rotation) X(condition_position) X(stable) X(unstable) \
               X(unreliable) X(searches) X(fits) X(clusters) X(dynamic_clusters)                    \
                   X(false_positive_clusters) X(small_clusters) X(outlier_clusters) X(noise_points) \
@@ -132,13 +133,14 @@ const dds_topic_descriptor_t* Wire<StatusMessage>::descriptor() {
   return &stlio_msgs_msg_dds__Status__desc;
 }
 
-#define STLIO_STATUS_NUMBERS(X)                                                             \
-  X(uptime_s)                                                                               \
-  X(imu_rate_hz)                                                                            \
-  X(points_rate_hz)                                                                         \
-  X(odometry_rate_hz) X(imu_received) X(scans_received) X(scans_processed) X(scans_dropped) \
-      X(scans_rejected) X(imu_rejected) X(queue_overflows) X(condition_rotation)            \
-          X(condition_position) X(map_version) X(map_points)
+#define STLIO_STATUS_NUMBERS(X)                                                           \
+  X(uptime_s)                                                                             \
+  X(imu_rate_hz)                                                                          \
+  X(points_rate_hz)                                                                       \
+  X(odometry_rate_hz)                                                                     \
+  X(imu_received) X(scans_received) X(scans_processed) X(scans_dropped) X(scans_rejected) \
+      X(imu_rejected) X(queue_overflows) X(condition_rotation) X(condition_position)      \
+          X(map_version) X(map_points)
 
 StatusMessage Wire<StatusMessage>::fromDds(const Sample& s) {
   StatusMessage m;
@@ -156,6 +158,10 @@ StatusMessage Wire<StatusMessage>::fromDds(const Sample& s) {
     const auto& q = s.queues._buffer[i];
     m.queues.push_back({fromCString(q.queue), q.depth, q.capacity});
   }
+  for (uint32_t i = 0; i < s.input_issues._length; ++i) {
+    const auto& q = s.input_issues._buffer[i];
+    m.input_issues.push_back({fromCString(q.issue), q.count});
+  }
   return m;
 }
 
@@ -165,6 +171,8 @@ dds_return_t Wire<StatusMessage>::withSample(const StatusMessage& m, const Sampl
     latency.push_back({cString(l.stage), l.p50_ms, l.p99_ms, l.max_ms});
   std::vector<stlio_msgs_msg_dds__QueueDepth_> queues;
   for (const QueueDepth& q : m.queues) queues.push_back({cString(q.queue), q.depth, q.capacity});
+  std::vector<stlio_msgs_msg_dds__InputIssue_> issues;
+  for (const InputIssueCount& i : m.input_issues) issues.push_back({cString(i.issue), i.count});
   Sample s{};
   s.header = headerToDds(m.header);
   s.state = cString(m.state);
@@ -175,6 +183,8 @@ dds_return_t Wire<StatusMessage>::withSample(const StatusMessage& m, const Sampl
   s.latency =
       borrowed<dds_sequence_stlio_msgs_msg_dds__StageLatency_>(latency.data(), latency.size());
   s.queues = borrowed<dds_sequence_stlio_msgs_msg_dds__QueueDepth_>(queues.data(), queues.size());
+  s.input_issues =
+      borrowed<dds_sequence_stlio_msgs_msg_dds__InputIssue_>(issues.data(), issues.size());
   return use(&s);
 }
 

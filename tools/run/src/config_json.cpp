@@ -19,7 +19,12 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
       {"stamp_position", c.input.decode.stamp == io::StampPosition::kSweepEnd ? "end" : "start"},
       {"imu_accel_unit", accelUnitName(c.input.accel_unit)},
       {"sweep_period", c.input.decode.sweep_period},
-      {"rotation", c.input.decode.clockwise ? "clockwise" : "counterclockwise"}};
+      {"rotation", c.input.decode.clockwise ? "clockwise" : "counterclockwise"},
+      {"max_cloud_points", c.input.limits.max_cloud_points},
+      {"max_stamp_jump", c.input.limits.max_stamp_jump},
+      {"max_clock_offset", c.input.limits.max_clock_offset},
+      {"imu_accel_range_g", c.input.limits.imu_accel_range / kStandardGravity},
+      {"imu_gyro_range_deg", c.input.limits.imu_gyro_range * kRadToDeg}};
   j["output"] = {{"odom_frame", c.output.odom_frame}, {"child_frame", c.output.child_frame}};
   j["extrinsic"] = {{"translation", {t.x(), t.y(), t.z()}},
                     {"quaternion", {q.x(), q.y(), q.z(), q.w()}}};
@@ -39,6 +44,11 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
                        {"convergence_rotation", l.convergence_rotation},
                        {"convergence_translation", l.convergence_translation},
                        {"min_matches", l.min_matches}};
+  j["health"] = {{"max_imu_gap", l.health.max_imu_gap},
+                 {"max_scan_gap", l.health.max_scan_gap},
+                 {"lost_after", l.health.lost_after},
+                 {"gap_rotation_rate_deg", l.health.gap_rotation_rate * kRadToDeg},
+                 {"gap_acceleration", l.health.gap_acceleration}};
   j["map"] = {{"voxel_size", l.map.voxel_size},
               {"max_layer", l.map.max_layer},
               {"min_points_to_fit", l.map.min_points_to_fit},

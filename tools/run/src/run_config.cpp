@@ -49,6 +49,14 @@ void readInput(StrictMap m, InputConfig& in) {
     throw ConfigError(m.where("rotation") + ": '" + rotation +
                       "' is not clockwise or counterclockwise");
   in.decode.clockwise = rotation == "clockwise";
+  InputLimits& l = in.limits;
+  l.max_cloud_points = static_cast<uint32_t>(
+      m.integer("max_cloud_points", static_cast<int>(l.max_cloud_points), 1, 100'000'000));
+  l.max_stamp_jump = m.positive("max_stamp_jump", l.max_stamp_jump);
+  l.max_clock_offset = m.positive("max_clock_offset", l.max_clock_offset);
+  l.imu_accel_range =
+      m.positive("imu_accel_range_g", l.imu_accel_range / kStandardGravity) * kStandardGravity;
+  l.imu_gyro_range = m.positive("imu_gyro_range_deg", l.imu_gyro_range / kDegToRad) * kDegToRad;
   m.finish();
 }
 
@@ -96,6 +104,16 @@ void readRegistration(StrictMap m, LioConfig& c) {
   c.convergence_rotation = m.positive("convergence_rotation", c.convergence_rotation);
   c.convergence_translation = m.positive("convergence_translation", c.convergence_translation);
   c.min_matches = m.integer("min_matches", c.min_matches, 1, 1000000);
+  m.finish();
+}
+
+void readHealth(StrictMap m, HealthConfig& c) {
+  c.max_imu_gap = m.positive("max_imu_gap", c.max_imu_gap);
+  c.max_scan_gap = m.positive("max_scan_gap", c.max_scan_gap);
+  c.lost_after = m.positive("lost_after", c.lost_after);
+  c.gap_rotation_rate =
+      m.nonNegative("gap_rotation_rate_deg", c.gap_rotation_rate / kDegToRad) * kDegToRad;
+  c.gap_acceleration = m.nonNegative("gap_acceleration", c.gap_acceleration);
   m.finish();
 }
 
@@ -298,6 +316,7 @@ RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin
     readImuNoise(top.child("imu_noise"), config.lio);
     readImuInit(top.child("imu_init"), config.lio.init);
     readRegistration(top.child("registration"), config.lio);
+    readHealth(top.child("health"), config.lio.health);
     readMap(top.child("map"), config.lio.map);
     readDynamic(top.child("dynamic"), config.lio.dynamic);
     readConsistency(top.child("consistency"), config.lio.mapping.consistency);

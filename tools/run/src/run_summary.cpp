@@ -70,6 +70,10 @@ std::string summaryJson(const RunSummary& s) {
   j["imu"] = {{"samples", s.imu_samples},
               {"accel_unit_check", accelJson(s.accel_check, s.config.input.accel_unit)}};
   j["final_state"] = toString(s.final_state);
+  j["scans_by_state"] = {{"initialising", s.state_counts[0]},
+                         {"tracking", s.state_counts[1]},
+                         {"degraded", s.state_counts[2]},
+                         {"lost", s.state_counts[3]}};
   j["last_estimator_message"] = s.last_message;
   j["labels"] = {{"STATIC", s.label_counts[kStatic]},
                  {"DYNAMIC", s.label_counts[kDynamic]},

@@ -65,6 +65,7 @@ void ScanOutputs::addResult(const ScanResult& result, const io::OdometryMessage*
 
   ++summary_.scans_processed;
   summary_.final_state = result.state;
+  ++summary_.state_counts.at(static_cast<size_t>(result.state));
   if (!result.message.empty()) summary_.last_message = result.message;
   summary_.stages.add(result.times);
   if (!setLabels(scan.cloud, result.labels)) ++summary_.label_count_mismatches;

@@ -17,6 +17,7 @@
 #include "stlio/core/point_label.hpp"
 #include "stlio/core/scan.hpp"
 #include "stlio/core/static_mapping.hpp"
+#include "stlio/core/tracking_health.hpp"
 #include "stlio/core/voxel_map.hpp"
 
 namespace stlio {
@@ -44,9 +45,12 @@ struct LioConfig {
   VoxelMapConfig map;
   DynamicConfig dynamic;
   StaticMappingConfig mapping;  // spatial consistency check and static map
+  HealthConfig health;          // IMU and scan gaps, when tracking is lost
 };
 
-enum class LioState { kInitialising, kTracking, kDegraded };
+// kDegraded: the pose is less certain than usual (too few matches, an IMU or scan gap, a reset);
+// kLost: no registration has updated the state for HealthConfig::lost_after s.
+enum class LioState { kInitialising, kTracking, kDegraded, kLost };
 const char* toString(LioState state);
 
 struct StageTimes {  // wall-clock ms per stage of one scan
@@ -88,7 +92,7 @@ struct ScanResult {
   int matched_points = 0;
   StabilityCounts stability;  // of the downsampled points, as labelled
   StageTimes times;
-  std::string message;  // why a scan was not used, initialisation fallback, ...
+  std::string message;  // why a scan was not used or is not tracking, initialisation fallback
 };
 
 class Lio {
@@ -109,7 +113,8 @@ class Lio {
   // and the map-building stage runs: lets a caller publish odometry without waiting for them.
   // `partial` has the header stamp, time, state, pose, covariance, velocities, registration
   // figures and the times up to the registration; the final stability classification (labels,
-  // stability counts), map delta and mapping counts are not made yet. Runs on the caller's thread and must not call back into the Lio.
+  // stability counts), map delta and mapping counts are not made yet. Runs on the caller's thread
+  // and must not call back into the Lio.
   using PoseReady = std::function<void(const ScanResult& partial)>;
 
   // Processes the oldest queued scan (call only when ready()).

@@ -19,6 +19,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,7 @@
 #include "stlio/dds/stlio_messages.hpp"
 #include "stlio/io/messages.hpp"
 #include "stlio/io/point_cloud_decode.hpp"
+#include "stlio/run/run_config.hpp"
 
 namespace stlio::daemon {
 
@@ -37,6 +39,10 @@ struct PipelineConfig {
   LioConfig lio;
   io::CloudDecodeOptions decode;
   AccelUnit accel_unit = AccelUnit::kMetersPerSecondSquared;
+  run::InputLimits limits;  // the input checks (input_checks.hpp)
+  // Receives the input checks' rate-limited lines (from the IMU callback's and the decoder's
+  // threads); empty: not logged, only counted.
+  std::function<void(const std::string&)> log;
   // Queue capacities are lower bounds: moodycamel rounds each up (to 2^k - 1).
   size_t imu_queue = 8192;   // IMU samples (40 s at 200 Hz): never expected to fill
   size_t cloud_queue = 4;    // raw clouds waiting for the decoder

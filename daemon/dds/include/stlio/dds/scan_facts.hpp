@@ -12,7 +12,7 @@ ScanFacts factsOf(const ScanResult& result);
 void restoreFacts(const ScanFacts& facts, ScanResult& result);
 
 TrackingState trackingState(LioState state);
-LioState lioState(TrackingState state);     // kLost reads as kDegraded (the core has no lost state)
+LioState lioState(TrackingState state);
 const char* toString(TrackingState state);  // initialising, tracking, degraded, lost
 
 }  // namespace stlio::dds

@@ -61,6 +61,11 @@ struct QueueDepth {
   uint32_t depth = 0, capacity = 0;
 };
 
+struct InputIssueCount {
+  std::string issue;  // daemon/README.md, "Input checks"
+  uint64_t count = 0;
+};
+
 struct StatusMessage {
   io::Header header;
   std::string state;
@@ -73,6 +78,7 @@ struct StatusMessage {
   std::vector<QueueDepth> queues;
   double condition_rotation = 0, condition_position = 0;
   uint64_t map_version = 0, map_points = 0;
+  std::vector<InputIssueCount> input_issues;  // kinds seen so far, totals since start
 };
 
 }  // namespace stlio::dds

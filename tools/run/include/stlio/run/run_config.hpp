@@ -16,11 +16,22 @@ namespace stlio::run {
 // `catch (const ConfigError&)` must still see those errors.
 using ConfigError = yaml::YamlError;
 
+// Limits on the input that stliod checks (daemon/README.md, "Input checks"); the offline runner
+// does not apply them.
+struct InputLimits {
+  uint32_t max_cloud_points = 1'000'000;  // a larger cloud is refused
+  double max_stamp_jump = 5.0;            // s; a later stamp is held until the next one confirms it
+  double max_clock_offset = 1.0;          // s between a cloud's stamp and the newest IMU sample's
+  double imu_accel_range = 16 * 9.80665;  // m/s^2, the IMU's full scale (key in g)
+  double imu_gyro_range = 2000 * 3.14159265358979323846 / 180;  // rad/s (key in deg/s)
+};
+
 struct InputConfig {
   std::string imu_topic;     // empty: the bag's only sensor_msgs/Imu topic
   std::string points_topic;  // empty: the bag's only PointCloud2 / Livox CustomMsg topic
   AccelUnit accel_unit = AccelUnit::kMetersPerSecondSquared;
   io::CloudDecodeOptions decode;  // time convention, stamp position, azimuth sweep
+  InputLimits limits;
 };
 
 struct OutputConfig {

@@ -48,7 +48,9 @@ struct RunSummary {
   StageSamples stages;
   double wall_seconds = 0;
   LioState final_state = LioState::kInitialising;
-  std::string last_message;                // the estimator's last non-empty ScanResult::message
+  std::array<uint64_t, 4>
+      state_counts{};        // processed scans: initialising, tracking, degraded, lost
+  std::string last_message;  // the estimator's last non-empty ScanResult::message
   std::array<uint64_t, 4> label_counts{};  // STATIC, DYNAMIC, UNRELIABLE, FILTERED
   StaticMapSummary static_map;
   std::vector<std::string> warnings;
