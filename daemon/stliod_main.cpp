@@ -46,7 +46,8 @@ dds::TopicQos inputQos(const daemon::DdsConfig& d) {
 }
 
 std::string statusLine(const daemon::Pipeline::Counters& c) {
-  return "scans " + std::to_string(c.scans_published) + " published, " +
+  return "scans " + std::to_string(c.scans_received) + " received, " +
+         std::to_string(c.scans_published) + " published, " +
          std::to_string(c.scans_dropped) + " dropped, " + std::to_string(c.scans_rejected) +
          " rejected; IMU " + std::to_string(c.imu_received) + " (" +
          std::to_string(c.imu_rejected) + " rejected)";

@@ -13,7 +13,7 @@ packages=(
   libreaderwriterqueue-dev libtbb-dev libcli11-dev libsystemd-dev nlohmann-json3-dev
   cyclonedds-dev cyclonedds-tools
   # recordings: ROS 1 bags without ROS, ROS 2 MCAP compression
-  librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libzstd-dev liblz4-dev libbz2-dev
+  librosbag-storage-dev libroslz4-dev libsensor-msgs-dev libnav-msgs-dev libzstd-dev liblz4-dev libbz2-dev
   libsqlite3-dev
   # tests: an independent bag writer, plots
   catch2 python3-rosbag python3-roslz4 python3-sensor-msgs python3-nav-msgs python3-numpy

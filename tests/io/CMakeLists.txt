@@ -43,7 +43,7 @@ stlio_add_test(test_io
     test_bag_roundtrip.cpp
     test_tum_pcd.cpp
     test_imu_convert.cpp
-  LIBS stlio_io)
+  LIBS stlio_io stlio::rosbag_storage)
 add_dependencies(test_io stlio_io_reference_data)
 target_compile_definitions(test_io PRIVATE
   STLIO_REFERENCE_PYTHON="${STLIO_REFERENCE_PYTHON}"

@@ -1,5 +1,8 @@
 // BagWriter -> BagReader round trip (exact), and the same bags checked by the reference rosbag
 // implementation (write_reference_bags.py verify). The messages follow roundtrip_formula.py.
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
@@ -304,5 +307,60 @@ TEST_CASE("a bag whose record framing is corrupt is refused before rosbag parses
   }
   CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
              !Catch::Contains("index entry"));
+
+  // Compressed chunks: rosbag decompresses them and parses their records just as trustingly.
+  const auto compressedChunk = [&](const std::string& compression, const std::string& content,
+                                   uint32_t size) {
+    std::string packed(content.size() * 2 + 1024, '\0');
+    unsigned int packed_size = static_cast<unsigned int>(packed.size());
+    std::string plain = content;
+    if (compression == "bz2") {
+      REQUIRE(BZ2_bzBuffToBuffCompress(packed.data(), &packed_size, plain.data(),
+                                       static_cast<unsigned int>(plain.size()), 9, 0,
+                                       30) == BZ_OK);
+    } else if (compression == "lz4") {
+      REQUIRE(roslz4_buffToBuffCompress(plain.data(), static_cast<unsigned int>(plain.size()),
+                                        packed.data(), &packed_size, 6) == ROSLZ4_OK);
+    } else {
+      packed = content;  // not compressed at all: garbage to the decompressor
+      packed_size = static_cast<unsigned int>(content.size());
+    }
+    packed.resize(packed_size);
+    const std::string header = le32(4) + "op=\x05" +
+                               le32(static_cast<uint32_t>(12 + compression.size())) +
+                               "compression=" + compression + le32(9) + "size=" + le32(size);
+    return le32(static_cast<uint32_t>(header.size())) + header +
+           le32(static_cast<uint32_t>(packed.size())) + packed;
+  };
+  const std::string broken_inner = le32(8) + le32(1024) + "op=\x02" + le32(0);
+  for (const std::string compression : {"bz2", "lz4"}) {
+    INFO(compression);
+    const auto size = static_cast<uint32_t>(broken_inner.size());
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << magic + compressedChunk(compression, broken_inner, size);
+    }
+    CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+               Catch::Contains("runs past its header") && Catch::Contains("chunk byte 0"));
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << magic + compressedChunk(compression, inner, static_cast<uint32_t>(inner.size())) +
+                 indexTo(7);
+    }
+    CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+               Catch::Contains("an index entry points to chunk offset 7"));
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << magic + compressedChunk(compression, inner, static_cast<uint32_t>(inner.size() + 5));
+    }
+    CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+               Catch::Contains("decompress"));
+  }
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << magic + compressedChunk("bz2 ", inner, static_cast<uint32_t>(inner.size()));
+  }
+  CHECK_THAT(thrownMessage<BagError>([&] { BagReader reader(path); }),
+             !Catch::Contains("decompress"));  // an unknown compression: rosbag's own error
   std::remove(path.c_str());
 }

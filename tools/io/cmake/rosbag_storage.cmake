@@ -35,6 +35,11 @@ _stlio_find_lib(STLIO_ROSCPP_SERIALIZATION_LIBRARY roscpp_serialization)
 _stlio_find_lib(STLIO_ROSTIME_LIBRARY rostime)
 _stlio_find_lib(STLIO_CPP_COMMON_LIBRARY cpp_common)
 _stlio_find_lib(STLIO_CONSOLE_BRIDGE_LIBRARY console_bridge)
+# rosbag's chunk decompressors, for the framing check of compressed chunks (bag_structure.cpp).
+_stlio_find_header(STLIO_ROSLZ4_INCLUDE_DIR roslz4/lz4s.h)
+_stlio_find_lib(STLIO_ROSLZ4_LIBRARY roslz4)
+_stlio_find_header(STLIO_BZIP2_INCLUDE_DIR bzlib.h)
+_stlio_find_lib(STLIO_BZIP2_LIBRARY bz2)
 
 foreach(_var IN LISTS _stlio_rosbag_vars)
   if(NOT ${_var})
@@ -51,10 +56,11 @@ target_include_directories(stlio_rosbag_storage SYSTEM INTERFACE
   ${STLIO_ROSBAG_INCLUDE_DIR} ${STLIO_ROSCPP_TRAITS_INCLUDE_DIR} ${STLIO_SENSOR_MSGS_INCLUDE_DIR}
   ${STLIO_NAV_MSGS_INCLUDE_DIR} ${STLIO_PLUGINLIB_INCLUDE_DIR} ${STLIO_CLASS_LOADER_INCLUDE_DIR}
   ${STLIO_RCPPUTILS_INCLUDE_DIR} ${STLIO_RCUTILS_INCLUDE_DIR} ${STLIO_AMENT_INDEX_INCLUDE_DIR}
-  ${STLIO_CONSOLE_BRIDGE_INCLUDE_DIR})
+  ${STLIO_CONSOLE_BRIDGE_INCLUDE_DIR} ${STLIO_ROSLZ4_INCLUDE_DIR} ${STLIO_BZIP2_INCLUDE_DIR})
 target_link_libraries(stlio_rosbag_storage INTERFACE
   ${STLIO_ROSBAG_STORAGE_LIBRARY} ${STLIO_ROSCPP_SERIALIZATION_LIBRARY} ${STLIO_ROSTIME_LIBRARY}
-  ${STLIO_CPP_COMMON_LIBRARY} ${STLIO_CONSOLE_BRIDGE_LIBRARY})
+  ${STLIO_CPP_COMMON_LIBRARY} ${STLIO_CONSOLE_BRIDGE_LIBRARY} ${STLIO_ROSLZ4_LIBRARY}
+  ${STLIO_BZIP2_LIBRARY})
 # Same reason as rosbag_storage-extras.cmake: libgpgme on 32-bit targets needs large-file offsets.
 if(CMAKE_SIZEOF_VOID_P LESS 8)
   target_compile_definitions(stlio_rosbag_storage INTERFACE _FILE_OFFSET_BITS=64)

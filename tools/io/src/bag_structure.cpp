@@ -1,5 +1,8 @@
 #include "bag_structure.hpp"
 
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +24,8 @@ constexpr uint8_t kIndexDataOp = 0x04;
 constexpr uint32_t kIndexEntrySize = 12;  // sec, nsec, offset into the chunk
 // A record header holds a few fields; a connection's holds its message definition, some kB.
 constexpr uint32_t kMaxHeader = 16u << 20;
+// rosbag writes chunks of about 768 kB; a larger size field is corruption (it would allocate it).
+constexpr uint32_t kMaxChunk = 1u << 30;
 
 uint32_t le32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 |
@@ -92,7 +97,37 @@ void checkRecords(const uint8_t* data, uint64_t size, const Where& where,
   }
 }
 
+// A compressed chunk's inside, decompressed as rosbag does (libbz2, roslz4) into its stated
+// size; false for a compression this check does not know (rosbag reports it).
+template <typename Where>
+bool decompressChunk(const std::string& compression, std::vector<uint8_t>& data, uint32_t size,
+                     const Where& where, std::vector<uint8_t>& out) {
+  if (size > kMaxChunk)
+    throw BagError(where() + ": a chunk of " + std::to_string(size) + " bytes is implausibly large");
+  out.resize(size);
+  unsigned int out_size = size;
+  int status = 0;
+  if (compression == "bz2") {
+    status = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &out_size,
+                                        reinterpret_cast<char*>(data.data()),
+                                        static_cast<unsigned int>(data.size()), 0, 0);
+    if (status != BZ_OK) throw BagError(where() + ": a bz2 chunk does not decompress");
+  } else if (compression == "lz4") {
+    status = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(data.data()),
+                                         static_cast<unsigned int>(data.size()),
+                                         reinterpret_cast<char*>(out.data()), &out_size);
+    if (status != ROSLZ4_OK) throw BagError(where() + ": an lz4 chunk does not decompress");
+  } else {
+    return false;
+  }
+  if (out_size != size)
+    throw BagError(where() + ": a chunk decompresses to " + std::to_string(out_size) +
+                   " bytes, its header says " + std::to_string(size));
+  return true;
+}
+
 }  // namespace
+
 
 void checkBagFraming(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -112,8 +147,10 @@ void checkBagFraming(const std::string& path) {
   // The chunk that index data records refer to (they follow it): rosbag reads a message at an
   // index entry's offset into the chunk without checking it.
   std::optional<uint32_t> chunk_size;
-  std::set<uint64_t> chunk_starts;  // record offsets, for an uncompressed chunk
-  bool chunk_uncompressed = false;
+  std::set<uint64_t> chunk_starts;  // record offsets inside the chunk, when known
+  bool chunk_known = false;         // its records are checked (none, bz2, lz4)
+  std::string chunk_compression;
+  std::vector<uint8_t> inside;  // a compressed chunk, decompressed
   std::set<uint64_t> record_starts, chunk_records, seek_targets, chunk_targets;
   while (pos < file_size) {
     record_starts.insert(pos);
@@ -145,23 +182,28 @@ void checkBagFraming(const std::string& path) {
       if (!f.size) throw BagError(where() + ": a chunk without its size");
       chunk_size = f.size;
       chunk_starts.clear();
-      chunk_uncompressed = f.compression == "none";
+      chunk_compression = f.compression;
+      chunk_known = false;
     }
-    if (f.has_op && (f.op == kIndexDataOp || (f.op == kChunkOp && chunk_uncompressed))) {
+    if (f.has_op && (f.op == kIndexDataOp || f.op == kChunkOp)) {
       buf.resize(len);
       if (!in.read(reinterpret_cast<char*>(buf.data()), len))
         throw BagError(where() + ": cannot read a record's data");
-      if (f.op == kChunkOp) {
+      if (f.op == kChunkOp && chunk_compression == "none") {
         if (len != *chunk_size)
           throw BagError(where() + ": an uncompressed chunk's size disagrees");
         checkRecords(buf.data(), len, where, chunk_starts);
+        chunk_known = true;
+      } else if (f.op == kChunkOp) {
+        chunk_known = decompressChunk(chunk_compression, buf, *chunk_size, where, inside);
+        if (chunk_known) checkRecords(inside.data(), *chunk_size, where, chunk_starts);
       } else {
         if (!f.count || static_cast<uint64_t>(*f.count) * kIndexEntrySize != len)
           throw BagError(where() + ": an index's entry count disagrees with its length");
         for (uint32_t k = 0; k < *f.count; ++k) {
           const uint32_t offset = le32(buf.data() + k * kIndexEntrySize + 8);
           if (!chunk_size || offset >= *chunk_size ||
-              (chunk_uncompressed && chunk_starts.count(offset) == 0))
+              (chunk_known && chunk_starts.count(offset) == 0))
             throw BagError(where() + ": an index entry points to chunk offset " +
                            std::to_string(offset) + ", where no record starts");
         }
