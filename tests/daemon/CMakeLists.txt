@@ -10,7 +10,7 @@ stlio_add_test(test_daemon_pipeline
 
 stlio_add_test(test_daemon_e2e
   SOURCES test_dds_end_to_end.cpp test_daemon_process.cpp background_process.cpp ../run/run_test_data.cpp
-          ../eval/run_program.cpp
+          ../eval/run_program.cpp test_dds_security.cpp
   LIBS stlio_record stlio_dds stlio_run stlio_sim stlio_io nlohmann_json::nlohmann_json
   PROPERTIES ENVIRONMENT "${STLIO_DAEMON_TEST_ENV}")
 target_compile_definitions(test_daemon_e2e PRIVATE

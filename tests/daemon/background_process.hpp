@@ -10,7 +10,9 @@ namespace stlio::test {
 
 class BackgroundProcess {
  public:
-  BackgroundProcess(const std::vector<std::string>& argv, const std::string& log_path);
+  // `environment`: "NAME=value" entries that replace or add to this process's environment.
+  BackgroundProcess(const std::vector<std::string>& argv, const std::string& log_path,
+                    const std::vector<std::string>& environment = {});
   ~BackgroundProcess();
   BackgroundProcess(const BackgroundProcess&) = delete;
   BackgroundProcess& operator=(const BackgroundProcess&) = delete;

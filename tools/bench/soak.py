@@ -39,6 +39,8 @@ def parse_args(argv):
                    help="share of the run before the RSS reference is taken (default: %(default)s)")
     p.add_argument("--sample", type=float, default=5.0, help="s between RSS samples")
     p.add_argument("--domain", type=int, default=78, help="DDS domain (default: %(default)s)")
+    p.add_argument("--snapshot-period", type=float, default=None,
+                   help="stliod's snapshot_period, s (default: stliod's own)")
     args = p.parse_args(argv)
     if not 0 <= args.warmup < 1:
         p.error("--warmup must be in [0, 1)")
@@ -95,7 +97,9 @@ def main(argv):
     config = out / "stliod.yaml"
     config.write_text(f"sensor: {ab.sensor_config(args.sensor)}\n"
                       f"dds:\n  domain: {args.domain}\n  input_reliability: reliable\n"
-                      "  input_depth: 1000\n")
+                      "  input_depth: 1000\n" +
+                      (f"snapshot_period: {args.snapshot_period!r}\n"
+                       if args.snapshot_period is not None else ""))
     daemon_log = logs / "stliod.log"
     daemon = subprocess.Popen([str(args.programs["daemon"]), "--config", str(config),
                                "--state-dir", str(out / "state")],

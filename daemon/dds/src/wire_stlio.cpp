@@ -113,7 +113,10 @@ MapSnapshotMessage Wire<MapSnapshotMessage>::fromDds(const Sample& s) {
   m.snapshot.version = s.version;
   m.snapshot.resolution = s.resolution;
   m.snapshot.removal_voxel = s.removal_voxel;
-  m.snapshot.points = pointsFromDds(s.points);
+  const float* xyz = s.points_xyz._buffer;
+  m.snapshot.points.resize(s.points_xyz._length / 3);
+  for (size_t i = 0; i < m.snapshot.points.size(); ++i)
+    m.snapshot.points[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
   return m;
 }
 
@@ -124,7 +127,8 @@ dds_return_t Wire<MapSnapshotMessage>::withSample(const MapSnapshotMessage& m,
   s.version = m.snapshot.version;
   s.resolution = m.snapshot.resolution;
   s.removal_voxel = m.snapshot.removal_voxel;
-  s.points = pointsToDds(m.snapshot.points);
+  s.points_xyz = borrowed<dds_sequence_float>(
+      reinterpret_cast<const float*>(m.snapshot.points.data()), 3 * m.snapshot.points.size());
   return use(&s);
 }
 
