@@ -30,36 +30,11 @@ struct Moments {
   }
 };
 
-struct Share {  // one frame's points in one cell, about (cell centre, frame time)
-  uint64_t frame_id = 0;
-  double time = 0;
-  Moments moments;
-};
-
-// Cells live in a vector (the hash map holds their index, so its buckets stay small); an emptied
-// cell's slot is reused. Shares are appended in frame order and expire from the front: `first`
-// skips the expired ones, compacted now and then instead of shifting the vector every frame.
-struct Cell {
-  VoxelKey key;
-  uint64_t pending_frame = UINT64_MAX;  // the frame being inserted has a share here if equal,
-  uint32_t pending_index = 0;           // accumulated at this index of insertFrame's list
-  double ref_time = 0;  // time origin of `all`
-  Moments all;          // every live share, about (cell centre, ref_time)
-  uint64_t frame_bits = 0;
-  std::vector<Share> shares;
-  size_t first = 0;  // shares[first..] are live
-  bool empty() const { return first == shares.size(); }
-  const Share& oldest() const { return shares[first]; }
-  void popOldest() {
-    if (++first * 2 > shares.size() + 8) {
-      shares.erase(shares.begin(), shares.begin() + static_cast<std::ptrdiff_t>(first));
-      first = 0;
-    }
-  }
-};
-
-struct Pending {  // insertFrame's share of one cell, before it is filed
-  uint32_t slot = 0;
+// One frame's points in one cell, about (cell centre, frame time). Kept with the frame, not the
+// cell, so they are freed when the frame expires: per-cell lists of moments kept the capacity of
+// the busiest time a slot ever saw, and grew with the run (219 MB after 10 min of a street).
+struct FrameShare {
+  uint32_t slot = 0;  // the cell
   Moments moments;
 };
 
@@ -67,7 +42,51 @@ struct Frame {
   uint64_t id = 0;
   double time = 0;
   size_t points = 0;
-  std::vector<uint32_t> cells;  // indices of the cells this frame has a share in, each once
+  std::vector<FrameShare> shares;  // one per cell the frame touched, each cell once
+};
+
+// A cell's reference to a frame's share: frames are consecutive ids in a deque, so the frame is
+// found by id arithmetic.
+struct ShareRef {
+  uint64_t frame_id = 0;
+  uint32_t index = 0;  // in that frame's `shares`
+};
+
+// Cells live in a vector (the hash map holds their index, so its buckets stay small); an emptied
+// cell's slot is reused. References are appended in frame order and expire from the front:
+// `first` skips the expired ones, compacted now and then instead of shifting every frame.
+struct Cell {
+  VoxelKey key;
+  uint64_t pending_frame = UINT64_MAX;  // the frame being inserted has a share here if equal,
+  uint32_t pending_index = 0;           // accumulated at this index of insertFrame's list
+  double ref_time = 0;                  // time origin of `all`
+  Moments all;                          // every live share, about (cell centre, ref_time)
+  uint64_t frame_bits = 0;
+  std::vector<ShareRef> shares;
+  size_t first = 0;  // shares[first..] are live
+  bool empty() const { return first == shares.size(); }
+  size_t live() const { return shares.size() - first; }
+  const ShareRef& oldest() const { return shares[first]; }
+  void popOldest() {
+    if (++first * 2 > shares.size() + 8) {
+      shares.erase(shares.begin(), shares.begin() + static_cast<std::ptrdiff_t>(first));
+      first = 0;
+    }
+  }
+  // Freed slot: a list grown by a long-lived cell (the sensor standing still) is given back,
+  // so what a slot holds does not ratchet up over the run.
+  void clear() {
+    if (shares.capacity() > 32)
+      std::vector<ShareRef>().swap(shares);
+    else
+      shares.clear();
+    first = 0;
+  }
+};
+
+struct Pending {  // insertFrame's share of one cell, before it is filed
+  uint32_t slot = 0;
+  Moments moments;
 };
 
 // Aggregates are re-referenced after this long, so their time moments never grow large.
@@ -77,17 +96,6 @@ uint64_t frameBit(uint64_t frame_id) { return uint64_t{1} << (frame_id % 64); }
 
 Eigen::Vector4d shiftOf(double time, double ref_time) {
   return Eigen::Vector4d(0, 0, 0, time - ref_time);
-}
-
-void rebuild(Cell& c) {
-  c.ref_time = c.oldest().time;
-  c.all = Moments{};
-  c.frame_bits = 0;
-  for (size_t i = c.first; i < c.shares.size(); ++i) {
-    const Share& s = c.shares[i];
-    c.all.add(s.moments, shiftOf(s.time, c.ref_time), 1.0);
-    c.frame_bits |= frameBit(s.frame_id);
-  }
 }
 
 }  // namespace
@@ -101,6 +109,21 @@ struct TemporalMomentGrid::Impl {
   size_t points = 0;
   double inverse_cell = 1.0;
   std::vector<Pending> pending;  // insertFrame's scratch, kept to spare the allocation
+
+  const Frame& frameOf(const ShareRef& r) const {
+    return frames[static_cast<size_t>(r.frame_id - frames.front().id)];
+  }
+
+  void rebuild(Cell& c) const {
+    c.ref_time = frameOf(c.oldest()).time;
+    c.all = Moments{};
+    c.frame_bits = 0;
+    for (size_t i = c.first; i < c.shares.size(); ++i) {
+      const Frame& f = frameOf(c.shares[i]);
+      c.all.add(f.shares[c.shares[i].index].moments, shiftOf(f.time, c.ref_time), 1.0);
+      c.frame_bits |= frameBit(f.id);
+    }
+  }
 };
 
 TemporalMomentGrid::TemporalMomentGrid(const TemporalMomentGridConfig& config)
@@ -183,35 +206,33 @@ void TemporalMomentGrid::insertFrame(double frame_time,
     m.outer.noalias() += v * v.transpose();
     ++f.points;
   }
-  f.cells.reserve(pending.size());
+  f.shares.reserve(pending.size());
   for (const Pending& p : pending) {
     Cell& cell = impl_->cells[p.slot];
-    cell.shares.push_back(Share{f.id, frame_time, p.moments});
-    f.cells.push_back(p.slot);
-    if (cell.shares.size() - cell.first == 1 || frame_time - cell.ref_time > kRebaseSeconds) {
-      rebuild(cell);
+    cell.shares.push_back(ShareRef{f.id, static_cast<uint32_t>(f.shares.size())});
+    f.shares.push_back(FrameShare{p.slot, p.moments});
+    if (cell.live() == 1 || frame_time - cell.ref_time > kRebaseSeconds) {
+      impl_->rebuild(cell);
       continue;
     }
-    const Share& s = cell.shares.back();
-    cell.all.add(s.moments, shiftOf(s.time, cell.ref_time), 1.0);
-    cell.frame_bits |= frameBit(s.frame_id);
+    cell.all.add(p.moments, shiftOf(frame_time, cell.ref_time), 1.0);
+    cell.frame_bits |= frameBit(f.id);
   }
   impl_->points += f.points;
 }
 
 void TemporalMomentGrid::popOldestFrame() {
   const Frame& f = impl_->frames.front();
-  for (uint32_t slot : f.cells) {
-    Cell& cell = impl_->cells[slot];
+  for (const FrameShare& share : f.shares) {
+    Cell& cell = impl_->cells[share.slot];
     if (cell.empty() || cell.oldest().frame_id != f.id) continue;
-    if (cell.shares.size() - cell.first == 1) {  // its last share: free the cell
+    if (cell.live() == 1) {  // its last share: free the cell
       impl_->index.erase(cell.key);
-      cell.shares.clear();
-      cell.first = 0;
-      impl_->free_cells.push_back(slot);
+      cell.clear();
+      impl_->free_cells.push_back(share.slot);
       continue;
     }
-    cell.all.add(cell.oldest().moments, shiftOf(cell.oldest().time, cell.ref_time), -1.0);
+    cell.all.add(share.moments, shiftOf(f.time, cell.ref_time), -1.0);
     cell.popOldest();
     cell.frame_bits = 0;
     for (size_t i = cell.first; i < cell.shares.size(); ++i)
@@ -253,11 +274,11 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
           continue;
         }
         for (size_t i = c.first; i < c.shares.size(); ++i) {
-          const Share& s = c.shares[i];
-          if (s.time < since) continue;
-          shift(3) = s.time - query_time;
-          total.add(s.moments, shift, 1.0);
-          bits |= frameBit(s.frame_id);
+          const Frame& f = impl_->frameOf(c.shares[i]);
+          if (f.time < since) continue;
+          shift(3) = f.time - query_time;
+          total.add(f.shares[c.shares[i].index].moments, shift, 1.0);
+          bits |= frameBit(f.id);
         }
       }
   const Eigen::Vector4d scale(1, 1, 1, time_scale);
@@ -271,5 +292,16 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
 size_t TemporalMomentGrid::pointCount() const { return impl_->points; }
 size_t TemporalMomentGrid::frameCount() const { return impl_->frames.size(); }
 size_t TemporalMomentGrid::cellCount() const { return impl_->index.size(); }
+
+size_t TemporalMomentGrid::memoryBytes() const {
+  const Impl& m = *impl_;
+  // A robin_map bucket: the value and its distance from the ideal bucket, padded.
+  size_t bytes = m.index.bucket_count() * (sizeof(std::pair<VoxelKey, uint32_t>) + 4);
+  bytes += m.cells.capacity() * sizeof(Cell) + m.free_cells.capacity() * sizeof(uint32_t);
+  for (const Cell& c : m.cells) bytes += c.shares.capacity() * sizeof(ShareRef);
+  bytes += m.frames.size() * sizeof(Frame) + m.pending.capacity() * sizeof(Pending);
+  for (const Frame& f : m.frames) bytes += f.shares.capacity() * sizeof(FrameShare);
+  return bytes;
+}
 
 }  // namespace stlio

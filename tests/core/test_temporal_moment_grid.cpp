@@ -137,7 +137,8 @@ TEST_CASE("moment grid: rejects bad configuration and input, skips non-finite po
   CHECK(grid.moments({NAN, 0, 0}, kEpoch, 1.0).neighbours == 0);
 }
 
-TEST_CASE("moment grid: exact moments when a frame returns to its cells after thousands of others") {
+TEST_CASE(
+    "moment grid: exact moments when a frame returns to its cells after thousands of others") {
   // Insertion remembers recent cells in a small cache: a cell evicted from it while the frame
   // still accumulates its share must be found again, and expiry must remove all of it.
   const double cell = 0.5;
@@ -170,4 +171,38 @@ TEST_CASE("moment grid: exact moments when a frame returns to its cells after th
   CHECK(grid.frameCount() == 1);
   CHECK(grid.pointCount() == kept.size() / 3);
   CHECK(grid.cellCount() == 3200);
+}
+
+TEST_CASE("moment grid: memory follows the window, not the busiest time it ever held") {
+  // A grid that saw the sensor stand still for a minute (every cell with a full window of
+  // shares) and then move on holds about what a grid that only saw the motion holds.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 20.0);
+  const auto frameAt = [&](double x0, int n) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < n; ++i) pts.emplace_back(x0 + u(rng), u(rng), 0.1 * u(rng));
+    return pts;
+  };
+  const TemporalMomentGridConfig config{1.5, 0.5};
+  TemporalMomentGrid busy(config), fresh(config);
+  double t = kEpoch;
+  for (int f = 0; f < 600; ++f, t += 0.1) {  // 60 s standing still
+    const auto pts = frameAt(0.0, 4000);
+    busy.insertFrame(t, pts, std::vector<double>(pts.size(), t));
+    busy.expire(t);
+  }
+  const size_t standing = busy.memoryBytes();
+  for (int f = 0; f < 100; ++f, t += 0.1) {  // then 10 s moving on at 10 m/s
+    const auto pts = frameAt(1000.0 + f, 4000);
+    const std::vector<double> times(pts.size(), t);
+    busy.insertFrame(t, pts, times);
+    busy.expire(t);
+    fresh.insertFrame(t, pts, times);
+    fresh.expire(t);
+  }
+  CHECK(busy.frameCount() == fresh.frameCount());
+  CHECK(busy.cellCount() == fresh.cellCount());
+  INFO("standing " << standing << " B, after moving on " << busy.memoryBytes() << " B, fresh "
+                   << fresh.memoryBytes() << " B");
+  CHECK(busy.memoryBytes() < 1.25 * fresh.memoryBytes());
 }

@@ -58,6 +58,9 @@ class TemporalMomentGrid {
   size_t pointCount() const;
   size_t frameCount() const;
   size_t cellCount() const;
+  // Bytes the grid holds (its containers' capacities; allocator overhead not counted). Follows
+  // what the window holds: a busy past (the sensor standing still, a crowd) is given back.
+  size_t memoryBytes() const;
   const TemporalMomentGridConfig& config() const { return config_; }
 
  private:
