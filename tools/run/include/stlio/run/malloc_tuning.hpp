@@ -4,12 +4,16 @@
 
 namespace stlio::run {
 
-// A scan's working vectors are hundreds of kB each. By default glibc serves such blocks with
-// mmap and returns them on free, so every scan faults every page of them in again (5 % of the
-// estimator's time here); with these thresholds they are reused from the heap instead. The heap
-// then stays at its peak, which the estimator reaches within its first seconds.
+// A scan's working vectors are hundreds of kB to a few MB each. By default glibc serves such
+// blocks with mmap and returns them on free, so every scan faults every page of them in again
+// (5 % of the estimator's time here); below this threshold they are reused from the heap
+// instead, which the estimator brings to its working size within its first seconds.
+// Larger blocks still come from mmap and go back on free: the static map's snapshots and the
+// regrowth of its tables grow with the map, and served from the heap (the threshold was 64 MB)
+// each new, larger one needed fresh heap space while the old one's stayed held (stliod's RSS
+// grew 29 % over a 30 min soak).
 inline void keepFreedMemoryForReuse() {
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 16 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 }
 
