@@ -10,8 +10,8 @@ namespace stlio::run {
 // instead, which the estimator brings to its working size within its first seconds.
 // Larger blocks still come from mmap and go back on free: the static map's snapshots and the
 // regrowth of its tables grow with the map, and served from the heap (the threshold was 64 MB)
-// each new, larger one needed fresh heap space while the old one's stayed held (stliod's RSS
-// grew 29 % over a 30 min soak).
+// each new, larger one needed fresh heap space while the old one's stayed held (stliod's final
+// RSS after a 30 min soak: 889 MB then, 729 MB now).
 inline void keepFreedMemoryForReuse() {
   mallopt(M_MMAP_THRESHOLD, 16 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
