@@ -4,6 +4,7 @@
 // reloaded safely. Under systemd (Type=notify): READY, WATCHDOG, STATUS and STOPPING.
 #include <systemd/sd-daemon.h>
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -45,12 +46,19 @@ dds::TopicQos inputQos(const daemon::DdsConfig& d) {
   return q;
 }
 
+std::string mb(uint64_t bytes) {
+  return std::to_string(
+      static_cast<uint64_t>(std::llround(static_cast<double>(bytes) / 1048576.0)));
+}
+
 std::string statusLine(const daemon::Pipeline::Counters& c) {
   return "scans " + std::to_string(c.scans_received) + " received, " +
-         std::to_string(c.scans_published) + " published, " +
-         std::to_string(c.scans_dropped) + " dropped, " + std::to_string(c.scans_rejected) +
-         " rejected; IMU " + std::to_string(c.imu_received) + " (" +
-         std::to_string(c.imu_rejected) + " rejected)";
+         std::to_string(c.scans_published) + " published, " + std::to_string(c.scans_dropped) +
+         " dropped, " + std::to_string(c.scans_rejected) + " rejected; IMU " +
+         std::to_string(c.imu_received) + " (" + std::to_string(c.imu_rejected) +
+         " rejected); memory MB: process " + mb(c.process_rss_bytes) + ", long-term map " +
+         mb(c.long_term_map_bytes) + ", temporal window " + mb(c.temporal_window_bytes) +
+         ", static map " + mb(c.static_map_bytes);
 }
 
 void reload(const std::string& path, daemon::DaemonConfig& current, daemon::Pipeline& pipeline) {

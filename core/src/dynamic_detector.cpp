@@ -60,4 +60,10 @@ void DynamicDetector::commit(const std::vector<Eigen::Vector3d>& world_points) {
   }
 }
 
+size_t DynamicDetector::memoryBytes() const {
+  size_t bytes = window_.memoryBytes();
+  for (const TemporalMomentGrid& g : grids_) bytes += g.memoryBytes();
+  return bytes;
+}
+
 }  // namespace stlio

@@ -338,6 +338,14 @@ size_t Lio::queuedScans() const { return impl_->scans.size(); }
 const VoxelMap& Lio::map() const { return impl_->map; }
 const StaticMap& Lio::staticMap() const { return impl_->mapping.map(); }
 
+LioMemory Lio::memory() const {
+  LioMemory m;
+  m.long_term_map = impl_->map.memoryBytes();
+  m.temporal_window = impl_->detector.memoryBytes();
+  m.static_map = impl_->mapping.map().memoryBytes();
+  return m;
+}
+
 ScanResult Lio::processNext(const PoseReady& on_pose) {
   Scan scan = std::move(impl_->scans.front());
   impl_->scans.pop_front();

@@ -32,6 +32,14 @@ std::optional<RegionKey> regionOf(const Eigen::Vector3f& p, double inverse) {
   return RegionKey{k->x, k->y, k->z};
 }
 
+// A heap block's bookkeeping (glibc: 8 bytes, rounded up to 16).
+constexpr size_t kHeapBlockOverhead = 16;
+
+size_t pointsBytes(const std::vector<Eigen::Vector3f>& points) {
+  return points.capacity() == 0 ? 0
+                                : points.capacity() * sizeof(Eigen::Vector3f) + kHeapBlockOverhead;
+}
+
 bool keyLess(const RegionKey& a, const RegionKey& b) {
   if (a.x != b.x) return a.x < b.x;
   if (a.y != b.y) return a.y < b.y;
@@ -170,6 +178,15 @@ uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points; }
 size_t StaticMap::refusedPoints() const { return impl_->refused; }
 
+size_t StaticMap::memoryBytes() const {
+  const Impl& m = *impl_;
+  // A robin_map bucket: the value and its distance from the ideal bucket, padded.
+  size_t bytes = m.index.bucket_count() * (sizeof(std::pair<RegionKey, uint32_t>) + 4);
+  bytes += m.slots.capacity() * sizeof(Region) + m.free_slots.capacity() * sizeof(uint32_t);
+  for (const Region& r : m.slots) bytes += pointsBytes(r.points);
+  return bytes;
+}
+
 struct StaticMapReplica::Impl {
   Regions regions;
   uint64_t version = 0;
@@ -238,5 +255,12 @@ MapSnapshot StaticMapReplica::snapshot() const {
 }
 uint64_t StaticMapReplica::version() const { return impl_->version; }
 size_t StaticMapReplica::size() const { return impl_->points; }
+
+size_t StaticMapReplica::memoryBytes() const {
+  const Impl& m = *impl_;
+  size_t bytes = m.regions.bucket_count() * (sizeof(std::pair<RegionKey, Region>) + 8);
+  for (const auto& [key, region] : m.regions) bytes += pointsBytes(region.points);
+  return bytes;
+}
 
 }  // namespace stlio

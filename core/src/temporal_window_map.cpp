@@ -161,4 +161,15 @@ void TemporalWindowMap::clear() {
   impl_->points = 0;  // ids keep counting, so a Neighbour never names two different frames
 }
 
+size_t TemporalWindowMap::memoryBytes() const {
+  const Impl& m = *impl_;
+  // A robin_map bucket: the value and its distance from the ideal bucket, padded.
+  size_t bytes = m.cells.bucket_count() * (sizeof(std::pair<VoxelKey, std::vector<Entry>>) + 8);
+  for (const auto& [key, entries] : m.cells) bytes += entries.capacity() * sizeof(Entry);
+  for (const Frame& f : m.frames)
+    bytes += sizeof(Frame) + f.points.capacity() * sizeof(Eigen::Vector3d) +
+             f.times.capacity() * sizeof(double) + f.cells.capacity() * sizeof(VoxelKey);
+  return bytes;
+}
+
 }  // namespace stlio

@@ -177,6 +177,22 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
 
 size_t VoxelMap::voxelCount() const { return impl_->index.size(); }
 size_t VoxelMap::planeCount() const { return impl_->planes; }
+
+size_t VoxelMap::memoryBytes() const {
+  const Impl& m = *impl_;
+  // A robin_map bucket: the value and its distance from the ideal bucket, padded.
+  size_t bytes =
+      m.index.bucket_count() * (sizeof(std::pair<VoxelKey, voxel_map_detail::RootEntry>) + 8);
+  bytes += m.trees.capacity() * sizeof(voxel_map_detail::VoxelTree) +
+           m.keys.capacity() * sizeof(VoxelKey) + m.links.capacity() * sizeof(Impl::SlotLinks) +
+           m.free_slots.capacity() * sizeof(int32_t);
+  for (const voxel_map_detail::VoxelTree& t : m.trees) bytes += t.memoryBytes();
+  bytes +=
+      (m.batch.capacity() + m.point_batch.capacity() + m.offsets.capacity() + m.order.capacity()) *
+          sizeof(int32_t) +
+      m.seen.capacity();
+  return bytes;
+}
 const VoxelMapConfig& VoxelMap::config() const { return impl_->config; }
 
 }  // namespace stlio

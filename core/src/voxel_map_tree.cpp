@@ -174,4 +174,11 @@ bool VoxelTree::finishBatch(const TreeParams& params) {
   return true;
 }
 
+size_t VoxelTree::memoryBytes() const {
+  size_t bytes = nodes_.capacity() * sizeof(Node) + pending_.capacity() * sizeof(int32_t) +
+                 planes_.capacity() * sizeof(MatchPlane);
+  for (const Node& n : nodes_) bytes += n.points.capacity() * sizeof(StoredPoint);
+  return bytes;
+}
+
 }  // namespace stlio::voxel_map_detail

@@ -85,6 +85,7 @@ class VoxelTree {
   // Plane leaves in node order (deterministic), valid until the next add().
   const std::vector<MatchPlane>& planes() const { return planes_; }
   size_t nodeCount() const { return nodes_.size(); }
+  size_t memoryBytes() const;  // heap held by the tree (capacities, not sizes)
   // Asks the CPU to start loading the root node, which the next add() will need: a batch visits
   // thousands of trees once each, each a cache miss per line of its ~1 KB root node otherwise.
   void prefetch() const {

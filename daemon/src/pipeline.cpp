@@ -2,9 +2,12 @@
 
 #include <readerwriterqueue/readerwriterqueue.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <fstream>
 #include <thread>
 #include <variant>
 
@@ -27,6 +30,14 @@ double msBetween(SteadyTime a, SteadyTime b) {
 }
 
 int64_t secondsToNs(double s) { return static_cast<int64_t>(s * 1e9); }
+
+// Resident set of this process (Linux /proc/self/statm), bytes; 0 when unreadable.
+uint64_t residentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  uint64_t pages = 0, resident = 0;
+  if (!(statm >> pages >> resident)) return 0;
+  return resident * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
+}
 
 int64_t nowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
@@ -220,15 +231,31 @@ struct Pipeline::Impl {
       if (upstream_done && !accepting && imu_queue.size_approx() == 0 &&
           scan_queue.size_approx() == 0)
         break;
+      sampleMemory(lio, !worked);
       if (!worked) estimate_wake.wait(100000);
     }
     for (ScanResult& r : lio.flush(poseReady(in_flight))) attach(in_flight, std::move(r));
+    sampleMemory(lio, true, true);
     while (!in_flight.empty()) {  // inputs the estimator never answered: a core bug, still out
       emit(std::move(in_flight.front()));
       in_flight.pop_front();
     }
     estimate_done = true;
     publish_wake.signal();
+  }
+
+  // The maps' heap, once a status period: walking them takes a millisecond or more, so it waits
+  // for an idle moment unless it is ten periods overdue (an estimator that never idles).
+  // `force`: now (the end of the run).
+  void sampleMemory(const Lio& lio, bool idle, bool force = false) {
+    const SteadyTime now = Clock::now();
+    const double since = msBetween(last_memory_sample, now) * 1e-3;
+    if (!force && (since < status_period || (!idle && since < 10 * status_period))) return;
+    last_memory_sample = now;
+    const LioMemory m = lio.memory();
+    memory_long_term = m.long_term_map;
+    memory_window = m.temporal_window;
+    memory_static = m.static_map;
   }
 
   // Moves the queued IMU samples and scans into the estimator; true when there were any.
@@ -429,6 +456,10 @@ struct Pipeline::Impl {
     s.condition_position = last_condition_position;
     s.map_version = map_version;
     s.map_points = map_points;
+    s.memory = {{"process_rss", residentBytes()},
+                {"long_term_map", memory_long_term},
+                {"temporal_window", memory_window},
+                {"static_map", memory_static}};
     last_status = now;
     sink.onStatus(s);
   }
@@ -512,6 +543,9 @@ struct Pipeline::Impl {
   std::atomic<uint64_t> imu_received{0}, imu_rejected{0}, imu_overflows{0};
   std::atomic<uint64_t> scans_received{0}, scans_dropped{0}, scans_rejected{0};
   std::atomic<uint64_t> scans_published{0};
+  // The estimator's maps, bytes, as last sampled (sampleMemory, estimator thread).
+  std::atomic<uint64_t> memory_long_term{0}, memory_window{0}, memory_static{0};
+  SteadyTime last_memory_sample = Clock::now();   // estimator thread only
   uint64_t next_index = 0;                        // cloud callback only
   StampOrder imu_order;                           // IMU callback only
   StampOrder cloud_order;                         // decoder thread only
@@ -596,6 +630,10 @@ Pipeline::Counters Pipeline::counters() const {
   c.scans_dropped = p.scans_dropped;
   c.scans_rejected = p.scans_rejected;
   c.scans_published = p.scans_published;
+  c.process_rss_bytes = residentBytes();
+  c.long_term_map_bytes = p.memory_long_term;
+  c.temporal_window_bytes = p.memory_window;
+  c.static_map_bytes = p.memory_static;
   return c;
 }
 

@@ -218,3 +218,28 @@ TEST_CASE("static map: one point per cell, the first seen, when a scan returns t
   CHECK(map.update(again, {}).added.empty());
   CHECK(map.size() == scan.size());
 }
+
+TEST_CASE("static map: memoryBytes follows the points, in the map and in its replica") {
+  StaticMap map;
+  StaticMapReplica replica;
+  const size_t empty = map.memoryBytes();
+  std::vector<Vector3d> points;
+  for (int x = 0; x < 100; ++x)
+    for (int y = 0; y < 100; ++y)
+      points.push_back(Vector3d(x * 0.05 + 0.01, y * 0.05 + 0.01, 0.01));
+  replica.apply(map.update(points, {}));
+  REQUIRE(map.size() == 10000);
+  const size_t full = map.memoryBytes();
+  // At least the points themselves, and not more than a few times their size.
+  CHECK(full - empty >= 10000 * sizeof(Eigen::Vector3f));
+  CHECK(full - empty < 8 * 10000 * sizeof(Eigen::Vector3f));
+  CHECK(replica.memoryBytes() >= 10000 * sizeof(Eigen::Vector3f));
+  CHECK(replica.memoryBytes() < 8 * 10000 * sizeof(Eigen::Vector3f));
+
+  // Dynamic points over the whole patch remove every region: their points are freed.
+  const size_t replica_full = replica.memoryBytes();
+  replica.apply(map.update({}, points));
+  CHECK(map.size() == 0);
+  CHECK(map.memoryBytes() < full - 10000 * sizeof(Eigen::Vector3f));
+  CHECK(replica.memoryBytes() < replica_full - 10000 * sizeof(Eigen::Vector3f));
+}

@@ -180,3 +180,30 @@ TEST_CASE("voxel map: the voxel cap drops the least recently updated voxels") {
   CHECK(room.voxelCount() == 40);
   CHECK(room.planeCount() >= 40);
 }
+
+TEST_CASE("voxel map: memoryBytes grows with the voxels and is bounded by the cap") {
+  VoxelMapConfig config;
+  std::mt19937 rng(8);
+  const auto patch = [&](int i) {
+    return rectangle(2, 0.5, {i + 0.1, 0.1}, {i + 0.9, 0.9}, 0.1, Eigen::Vector3d(i + 0.5, 0.5, 2),
+                     rng);
+  };
+  VoxelMap map(config);
+  const size_t empty = map.memoryBytes();
+  map.insert(patch(0));
+  const size_t one = map.memoryBytes();
+  // A voxel holds at least its root node and the points it keeps for a split.
+  CHECK(one > empty + sizeof(Eigen::Vector3f) * 10);
+  for (int i = 1; i < 20; ++i) map.insert(patch(i));
+  const size_t twenty = map.memoryBytes();
+  CHECK(twenty > one + 10 * (one - empty));
+
+  // Under a cap of 5 voxels, 20 patches hold about what 5 do (the slots of evicted voxels are
+  // reused, their octrees freed).
+  config.max_voxels = 5;
+  VoxelMap capped(config), five(config);
+  for (int i = 0; i < 5; ++i) five.insert(patch(i));
+  for (int i = 0; i < 20; ++i) capped.insert(patch(i));
+  CHECK(capped.voxelCount() == 5);
+  CHECK(capped.memoryBytes() < 1.5 * five.memoryBytes());
+}

@@ -173,6 +173,8 @@ TEST_CASE("stlio labels, map delta, snapshot and status round trip") {
   status.latency = {{"end_to_end", 1.5, 9.5, 12.0}};
   status.queues = {{"imu", 4, 8192}};
   status.map_points = 99;
+  status.input_issues = {{"imu_gap", 2}};
+  status.memory = {{"process_rss", 123456789012ull}, {"static_map", 42}};
   const dds::StatusMessage st = roundTrip(16, status);
   CHECK(st.state == "tracking");
   CHECK(st.message == "all well");
@@ -184,6 +186,14 @@ TEST_CASE("stlio labels, map delta, snapshot and status round trip") {
   REQUIRE(st.queues.size() == 1);
   CHECK(st.queues[0].capacity == 8192);
   CHECK(st.map_points == 99);
+  REQUIRE(st.input_issues.size() == 1);
+  CHECK(st.input_issues[0].issue == "imu_gap");
+  CHECK(st.input_issues[0].count == 2);
+  REQUIRE(st.memory.size() == 2);
+  CHECK(st.memory[0].component == "process_rss");
+  CHECK(st.memory[0].bytes == 123456789012ull);
+  CHECK(st.memory[1].component == "static_map");
+  CHECK(st.memory[1].bytes == 42);
 }
 
 TEST_CASE("a listener reader hands every sample to its callback in order") {

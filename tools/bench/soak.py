@@ -75,7 +75,15 @@ def daemon_counters(log_text):
     if m is None:
         return None
     keys = ["received", "published", "dropped", "rejected", "imu_received", "imu_rejected"]
-    return dict(zip(keys, (int(v) for v in m.groups())))
+    counters = dict(zip(keys, (int(v) for v in m.groups())))
+    # The memory part of the same line: the process's RSS and the estimator's maps (MB).
+    tail = log_text[m.end():].splitlines()[0] if log_text[m.end():] else ""
+    mem = re.search(r"memory MB: process (\d+), long-term map (\d+), temporal window (\d+), "
+                    r"static map (\d+)", tail)
+    if mem:
+        counters["memory_mb"] = dict(zip(["process", "long_term_map", "temporal_window",
+                                          "static_map"], (int(v) for v in mem.groups())))
+    return counters
 
 
 def replay_counts(log_text):
@@ -149,6 +157,9 @@ def main(argv):
           f"{replay_seconds:.0f} | {clouds} | {c.get('received')} | {c.get('published')} | "
           f"{c.get('dropped')} | {accounted} | {ab.fmt(reference, '.0f')} | "
           f"{ab.fmt(peak_after, '.0f')} | {ab.fmt(final, '.0f')} | {ab.fmt(growth, '.1f')} % |")
+    if c.get("memory_mb"):
+        print("stliod at its stop, MB: " +
+              ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in c["memory_mb"].items()))
     return 0 if accounted and daemon_code == 0 and replay.returncode == 0 else 1
 
 

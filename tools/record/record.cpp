@@ -286,6 +286,9 @@ class Recorder {
                                      {"imu_received", s.imu_received},
                                      {"imu_rejected", s.imu_rejected},
                                      {"queue_overflows", s.queue_overflows}};
+    nlohmann::ordered_json memory = nlohmann::ordered_json::object();
+    for (const dds::MemoryUse& u : s.memory) memory[u.component] = u.bytes;
+    status["memory_bytes"] = memory;
     j["daemon_status"] = status;
     std::ofstream out(options_.stats_path, std::ios::trunc);
     out << j.dump(2) << '\n';

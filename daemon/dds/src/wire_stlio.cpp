@@ -166,6 +166,10 @@ StatusMessage Wire<StatusMessage>::fromDds(const Sample& s) {
     const auto& q = s.input_issues._buffer[i];
     m.input_issues.push_back({fromCString(q.issue), q.count});
   }
+  for (uint32_t i = 0; i < s.memory._length; ++i) {
+    const auto& u = s.memory._buffer[i];
+    m.memory.push_back({fromCString(u.component), u.bytes});
+  }
   return m;
 }
 
@@ -177,6 +181,8 @@ dds_return_t Wire<StatusMessage>::withSample(const StatusMessage& m, const Sampl
   for (const QueueDepth& q : m.queues) queues.push_back({cString(q.queue), q.depth, q.capacity});
   std::vector<stlio_msgs_msg_dds__InputIssue_> issues;
   for (const InputIssueCount& i : m.input_issues) issues.push_back({cString(i.issue), i.count});
+  std::vector<stlio_msgs_msg_dds__MemoryUse_> memory;
+  for (const MemoryUse& u : m.memory) memory.push_back({cString(u.component), u.bytes});
   Sample s{};
   s.header = headerToDds(m.header);
   s.state = cString(m.state);
@@ -189,6 +195,7 @@ dds_return_t Wire<StatusMessage>::withSample(const StatusMessage& m, const Sampl
   s.queues = borrowed<dds_sequence_stlio_msgs_msg_dds__QueueDepth_>(queues.data(), queues.size());
   s.input_issues =
       borrowed<dds_sequence_stlio_msgs_msg_dds__InputIssue_>(issues.data(), issues.size());
+  s.memory = borrowed<dds_sequence_stlio_msgs_msg_dds__MemoryUse_>(memory.data(), memory.size());
   return use(&s);
 }
 

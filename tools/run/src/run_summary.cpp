@@ -89,6 +89,10 @@ std::string summaryJson(const RunSummary& s) {
                      {"removed_regions", m.removed_regions},
                      {"refused_points", m.refused_points},
                      {"replica_identical", m.replica_identical}};
+  j["memory_bytes"] = {{"long_term_map", s.memory.long_term_map},
+                       {"temporal_window", s.memory.temporal_window},
+                       {"static_map", s.memory.static_map},
+                       {"static_map_replica", s.replica_memory}};
   json timing;
   timing["wall_time_s"] = s.wall_seconds;
   timing["ms_per_scan"] = {{"total", statsJson(s.stages.total)},

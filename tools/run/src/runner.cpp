@@ -56,6 +56,7 @@ class Session {
     for (const ScanResult& r : processor_.flush()) onResult(r);
     outputs_.finish();
     outputs_.writeStaticMap(processor_.staticMap());
+    summary_.memory = processor_.memory();
     if (auto check = accel_.finish()) onAccelCheck(*check);
     if (auto line = decode_log_.finish()) warn("point cloud decode errors: " + *line);
     for (const std::string& p : outputs_.problems()) warn(p);

@@ -126,6 +126,7 @@ void ScanOutputs::writeStaticMap(const MapSnapshot& saved, size_t refused_points
   m.points = saved.points.size();
   m.version = saved.version;
   m.refused_points = refused_points;
+  summary_.replica_memory = replica_.memoryBytes();
   const MapSnapshot rebuilt = replica_.snapshot();
   m.replica_identical = !replica_broken_ && rebuilt.version == saved.version &&
                         rebuilt.resolution == saved.resolution &&

@@ -51,4 +51,6 @@ const StaticMap& ScanProcessor::staticMap() const {
   return lio_ ? lio_->staticMap() : posed_->staticMap();
 }
 
+LioMemory ScanProcessor::memory() const { return lio_ ? lio_->memory() : posed_->memory(); }
+
 }  // namespace stlio::run

@@ -70,6 +70,8 @@ class DynamicDetector {
   // After convergence: the whole scan (moving points included: they are what motion is seen
   // by) enters M_t at these world positions, one per point of begin().
   void commit(const std::vector<Eigen::Vector3d>& world_points);
+  // Heap held by M_t (its point window and moment grids), an estimate from capacities.
+  size_t memoryBytes() const;
 
  private:
   DynamicConfig config_;

@@ -95,6 +95,14 @@ struct ScanResult {
   std::string message;  // why a scan was not used or is not tracking, initialisation fallback
 };
 
+// Heap held by the estimator's maps, bytes (estimates from capacities): what grows with the run
+// (the long-term and static maps) apart from what the window bounds (M_t).
+struct LioMemory {
+  size_t long_term_map = 0;    // M_v (VoxelMapConfig::max_voxels bounds it)
+  size_t temporal_window = 0;  // M_t (DynamicConfig::window_seconds bounds it)
+  size_t static_map = 0;       // the static map (StaticMapConfig::max_points bounds it)
+};
+
 class Lio {
  public:
   explicit Lio(const LioConfig& config);
@@ -126,6 +134,8 @@ class Lio {
   size_t queuedScans() const;
   const VoxelMap& map() const;
   const StaticMap& staticMap() const;
+  // Walks every map: O(map size), about a millisecond per 10 k voxels; for status, not per scan.
+  LioMemory memory() const;
 
  private:
   struct Impl;

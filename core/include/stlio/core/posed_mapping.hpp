@@ -25,6 +25,7 @@ class PosedMapping {
   ScanResult process(const Scan& scan, const PoseTrack& track);
 
   const StaticMap& staticMap() const;
+  LioMemory memory() const;  // as Lio::memory()
 
  private:
   struct Impl;

@@ -60,6 +60,7 @@ class StaticMap {
   uint64_t version() const;
   size_t size() const;
   size_t refusedPoints() const;  // at the cap, ever
+  size_t memoryBytes() const;    // heap held (an estimate from capacities), O(regions)
   const StaticMapConfig& config() const { return config_; }
 
  private:
@@ -80,6 +81,7 @@ class StaticMapReplica {
   MapSnapshot snapshot() const;  // same canonical order as StaticMap::snapshot()
   uint64_t version() const;
   size_t size() const;
+  size_t memoryBytes() const;  // heap held (an estimate from capacities), O(regions)
 
  private:
   struct Impl;

@@ -55,6 +55,7 @@ class TemporalWindowMap {
   size_t pointCount() const;
   size_t frameCount() const;
   double oldestFrameTime() const;  // NaN when empty
+  size_t memoryBytes() const;      // heap held (an estimate from capacities)
   void clear();
   const TemporalWindowMapConfig& config() const { return config_; }
 

@@ -12,11 +12,11 @@
 namespace stlio {
 
 struct VoxelMapConfig {
-  double voxel_size = 1.0;            // root voxel edge, m
-  int max_layer = 3;                  // octree depth below the root (0 = root only)
-  int min_points_to_fit = 5;          // points a node needs before a plane fit
+  double voxel_size = 1.0;              // root voxel edge, m
+  int max_layer = 3;                    // octree depth below the root (0 = root only)
+  int min_points_to_fit = 5;            // points a node needs before a plane fit
   double planarity_threshold = 0.0025;  // smallest eigenvalue (m^2) below which a node is a plane
-  int max_points_per_plane = 1000;    // a plane with this many points is frozen (no more refits)
+  int max_points_per_plane = 1000;      // a plane with this many points is frozen (no more refits)
   // Cap on root voxels: at the end of insert() the least recently updated are dropped (a point
   // routed to a voxel updates it). About 4-5 KB per voxel in a street scene.
   size_t max_voxels = 50000;
@@ -78,6 +78,9 @@ class VoxelMap {
 
   size_t voxelCount() const;
   size_t planeCount() const;
+  // Heap the map holds (an estimate from capacities: hash buckets, octrees, their points).
+  // Walks every octree: O(nodes), for status reports, not for every scan.
+  size_t memoryBytes() const;
   const VoxelMapConfig& config() const;
 
  private:

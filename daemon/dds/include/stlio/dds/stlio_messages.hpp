@@ -66,6 +66,11 @@ struct InputIssueCount {
   uint64_t count = 0;
 };
 
+struct MemoryUse {
+  std::string component;  // daemon/README.md, "Status"
+  uint64_t bytes = 0;
+};
+
 struct StatusMessage {
   io::Header header;
   std::string state;
@@ -79,6 +84,7 @@ struct StatusMessage {
   double condition_rotation = 0, condition_position = 0;
   uint64_t map_version = 0, map_points = 0;
   std::vector<InputIssueCount> input_issues;  // kinds seen so far, totals since start
+  std::vector<MemoryUse> memory;
 };
 
 }  // namespace stlio::dds

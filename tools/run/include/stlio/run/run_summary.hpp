@@ -53,6 +53,10 @@ struct RunSummary {
   std::string last_message;  // the estimator's last non-empty ScanResult::message
   std::array<uint64_t, 4> label_counts{};  // STATIC, DYNAMIC, UNRELIABLE, FILTERED
   StaticMapSummary static_map;
+  // At the end of the run, bytes (estimates from capacities; deterministic): the estimator's maps
+  // and the replica the runner rebuilds from the deltas (as a consumer of stliod would).
+  LioMemory memory;
+  uint64_t replica_memory = 0;
   std::vector<std::string> warnings;
   std::string error;  // why the run failed (empty: success)
 };

@@ -23,6 +23,7 @@ class ScanProcessor {
   std::vector<ScanResult> takeReady();  // results that can be had now, in scan order
   std::vector<ScanResult> flush();      // the rest, at the end of the input
   const StaticMap& staticMap() const;
+  LioMemory memory() const;  // of the estimator's, or the given-pose mapping's, maps
   Source source() const { return source_; }
 
  private:
