@@ -3,6 +3,7 @@
 #include <tsl/robin_map.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -77,9 +78,64 @@ struct StaticMap::Impl {
   std::vector<uint32_t> free_slots;
   uint64_t version = 0;
   size_t points = 0;
-  size_t refused = 0;
+  size_t refused = 0, crowded_out = 0;
   int cells_per_edge = 4;
   double inverse_resolution = 20.0, inverse_region = 5.0;
+  double spacing = 0.05;
+  float spacing2 = 0.0025f;
+  int window = 1;  // cells on each side a kept point within `spacing` can lie in
+
+  // RecentKeys' slot for a key the map does not hold (the cache remembers absences too: a region
+  // created later in the same update is put into the cache, replacing it).
+  static constexpr uint32_t kAbsent = RecentKeys<>::kNone - 1;
+
+  uint32_t lookup(const RegionKey& k, RecentKeys<>& recent) const {
+    const VoxelKey vk{k.x, k.y, k.z};
+    uint32_t slot = recent.find(vk);
+    if (slot == RecentKeys<>::kNone) {
+      const auto it = index.find(k);
+      slot = it == index.end() ? kAbsent : it->second;
+      recent.put(vk, slot);
+    }
+    return slot;
+  }
+
+  // Whether a kept point lies within `spacing` of p, whose cell has global coordinates g (region
+  // key * cells_per_edge + cell in the region). Only regions that hold an occupied cell within
+  // `window` cells of g are searched, point by point.
+  bool crowded(const Eigen::Vector3f& p, const std::array<int32_t, 3>& g,
+               RecentKeys<>& recent) const {
+    if (!(spacing > 0)) return false;
+    const int32_t n = cells_per_edge;
+    const auto regionOfCell = [n](int32_t c) { return c >= 0 ? c / n : -((-c - 1) / n) - 1; };
+    std::array<int32_t, 3> lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = regionOfCell(g[a] - window);
+      hi[a] = regionOfCell(g[a] + window);
+    }
+    for (int32_t rx = lo[0]; rx <= hi[0]; ++rx)
+      for (int32_t ry = lo[1]; ry <= hi[1]; ++ry)
+        for (int32_t rz = lo[2]; rz <= hi[2]; ++rz) {
+          const uint32_t slot = lookup(RegionKey{rx, ry, rz}, recent);
+          if (slot == kAbsent) continue;
+          const Region& r = slots[slot];
+          // The window's cells inside this region, as a mask of its cell bits.
+          const int32_t base[3] = {rx * n, ry * n, rz * n};
+          int32_t from[3], to[3];
+          for (int a = 0; a < 3; ++a) {
+            from[a] = std::max(g[a] - window - base[a], 0);
+            to[a] = std::min(g[a] + window - base[a], n - 1);
+          }
+          const uint64_t row = (uint64_t{1} << (to[2] - from[2] + 1)) - 1;
+          uint64_t mask = 0;
+          for (int32_t x = from[0]; x <= to[0]; ++x)
+            for (int32_t y = from[1]; y <= to[1]; ++y) mask |= row << ((x * n + y) * n + from[2]);
+          if (!(r.cells & mask)) continue;
+          for (const Eigen::Vector3f& q : r.points)
+            if ((q - p).squaredNorm() < spacing2) return true;
+        }
+    return false;
+  }
 };
 
 StaticMap::StaticMap(const StaticMapConfig& config)
@@ -90,9 +146,16 @@ StaticMap::StaticMap(const StaticMapConfig& config)
     throw std::invalid_argument(
         "StaticMap: removal_voxel must be 1 to 4 times the resolution, got " +
         std::to_string(config.removal_voxel) + " and " + std::to_string(config.resolution));
+  if (!(config.min_spacing >= 0) || config.min_spacing > config.removal_voxel)
+    throw std::invalid_argument("StaticMap: min_spacing must be in [0, removal_voxel], got " +
+                                std::to_string(config.min_spacing));
   impl_->cells_per_edge = static_cast<int>(n);
   impl_->inverse_resolution = 1.0 / config.resolution;
   impl_->inverse_region = 1.0 / config.removal_voxel;
+  impl_->spacing = config.min_spacing;
+  impl_->window =
+      std::max(1, static_cast<int>(std::ceil(config.min_spacing / config.resolution - 1e-9)));
+  impl_->spacing2 = static_cast<float>(config.min_spacing * config.min_spacing);
 }
 
 StaticMap::~StaticMap() = default;
@@ -124,43 +187,42 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
     const Eigen::Vector3f f = p.cast<float>();
     const std::optional<RegionKey> k = regionOf(f, m.inverse_region);
     if (!k) continue;
-    const VoxelKey vk{k->x, k->y, k->z};
-    uint32_t slot = recent.find(vk);
-    if (slot == RecentKeys<>::kNone) {
-      if (const auto it = m.index.find(*k); it != m.index.end()) {
-        slot = it->second;
-      } else if (m.points < config_.max_points) {
-        // At the cap no new region is made: memory stays bounded (its points are refused below).
-        if (m.free_slots.empty()) {
-          slot = static_cast<uint32_t>(m.slots.size());
-          m.slots.emplace_back();
-        } else {
-          slot = m.free_slots.back();
-          m.free_slots.pop_back();
-        }
-        m.index.emplace(*k, slot);
-      }
-      if (slot != RecentKeys<>::kNone) recent.put(vk, slot);
-    }
-    if (slot == RecentKeys<>::kNone) {
-      ++m.refused;
-      continue;
-    }
-    Region* region = &m.slots[slot];
+    uint32_t slot = m.lookup(*k, recent);
     // The cell within the region, from the same float point the replica sees.
     const Eigen::Vector3d local =
         f.cast<double>() * m.inverse_resolution - Eigen::Vector3d(k->x, k->y, k->z) * double(n);
+    const int32_t key[3] = {k->x, k->y, k->z};
+    std::array<int32_t, 3> g;
     int bit = 0;
-    for (int a = 0; a < 3; ++a)
-      bit = bit * n + std::clamp(static_cast<int>(std::floor(local(a))), 0, n - 1);
+    for (int a = 0; a < 3; ++a) {
+      const int c = std::clamp(static_cast<int>(std::floor(local(a))), 0, n - 1);
+      bit = bit * n + c;
+      g[a] = key[a] * n + c;
+    }
     const uint64_t cell = uint64_t{1} << bit;
-    if (region->cells & cell) continue;
-    if (m.points >= config_.max_points) {
-      ++m.refused;
+    if (slot != Impl::kAbsent && (m.slots[slot].cells & cell)) continue;
+    if (m.crowded(f, g, recent)) {
+      ++m.crowded_out;
       continue;
     }
-    region->cells |= cell;
-    region->points.push_back(f);
+    if (m.points >= config_.max_points) {
+      ++m.refused;  // at the cap no region is made either: memory stays bounded
+      continue;
+    }
+    if (slot == Impl::kAbsent) {  // made only for a point it keeps
+      if (m.free_slots.empty()) {
+        slot = static_cast<uint32_t>(m.slots.size());
+        m.slots.emplace_back();
+      } else {
+        slot = m.free_slots.back();
+        m.free_slots.pop_back();
+      }
+      m.index.emplace(*k, slot);
+      recent.put(VoxelKey{k->x, k->y, k->z}, slot);
+    }
+    Region& region = m.slots[slot];
+    region.cells |= cell;
+    region.points.push_back(f);
     ++m.points;
     delta.added.push_back(f);
   }
@@ -177,6 +239,7 @@ MapSnapshot StaticMap::snapshot() const {
 uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points; }
 size_t StaticMap::refusedPoints() const { return impl_->refused; }
+size_t StaticMap::crowdedPoints() const { return impl_->crowded_out; }
 
 size_t StaticMap::memoryBytes() const {
   const Impl& m = *impl_;

@@ -26,9 +26,27 @@ constexpr int kEstablishedPlanePoints = 50;
 // scan, so this skips most refits.
 constexpr int kRefitGrowthInverse = 16;  // 1/16 = 6 %
 
-// Drops an established plane's points but keeps a small buffer's capacity for the next batch.
-void forgetHistory(Node& node, int established) {
-  if (node.points.capacity() > 2 * static_cast<size_t>(established)) {
+// Nodes a tree's storage grows by when full (see childFor).
+constexpr size_t kNodeGrowth = 4;
+
+// An established plane refits once it holds this many points since its last refit, even before
+// its count has grown by 1/kRefitGrowthInverse: the points kept for a split then stay below
+// 1.3 KB per plane. Without it a plane's history grew with its count (62 points at 1000), and
+// the long-term map's memory kept growing as its planes filled over half an hour.
+constexpr size_t kMaxHistory = 32;
+
+int establishedPoints(const TreeParams& params) {
+  return std::max(kEstablishedPlanePoints, 2 * params.min_points);
+}
+
+// Drops an established plane's points. The buffer keeps its capacity when that is about what
+// the points until the next refit will need (kRefitGrowthInverse), else it is freed: a plane
+// established at 50 points had grown it to 64, and kept 2.5 KB that way for good (a third of the
+// long-term map's memory after ten minutes of a street).
+void forgetHistory(Node& node) {
+  const size_t until_refit =
+      std::min(static_cast<size_t>(node.moments.count()) / kRefitGrowthInverse, kMaxHistory) + 4;
+  if (node.points.capacity() > 2 * until_refit) {
     releasePoints(node);
   } else {
     node.points.clear();
@@ -83,7 +101,11 @@ void VoxelTree::addToNode(int32_t index, const StoredPoint& point, const TreePar
     return;
   }
   const int count = node.moments.count();
-  if (!node.refit_pending && (count - node.fitted_points) * kRefitGrowthInverse >= count) {
+  const bool long_history = node.state == NodeState::kPlane &&
+                            node.fitted_points >= establishedPoints(params) &&
+                            node.points.size() >= kMaxHistory;
+  if (!node.refit_pending &&
+      ((count - node.fitted_points) * kRefitGrowthInverse >= count || long_history)) {
     node.refit_pending = true;
     pending_.push_back(index);
   }
@@ -106,6 +128,9 @@ int32_t VoxelTree::childFor(int32_t index, const Eigen::Vector3f& local) {
   }
   const auto child_index = static_cast<int32_t>(nodes_.size());
   nodes_[index].children[octant] = child_index;
+  // Grown a few nodes at a time, not doubled: a node is 1 KB, and doubling left a split voxel
+  // with a third of its nodes' room unused (25 MB over the map after ten minutes of a street).
+  if (nodes_.size() == nodes_.capacity()) nodes_.reserve(nodes_.size() + kNodeGrowth);
   nodes_.push_back(std::move(child));  // invalidates `parent`
   return child_index;
 }
@@ -124,8 +149,7 @@ void VoxelTree::classify(int32_t index, const TreeParams& params) {
     if (node.layer >= params.max_layer) {
       releasePoints(node);
     } else {
-      const int established = std::max(kEstablishedPlanePoints, 2 * params.min_points);
-      if (node.moments.count() >= established) forgetHistory(node, established);
+      if (node.moments.count() >= establishedPoints(params)) forgetHistory(node);
     }
     return;
   }

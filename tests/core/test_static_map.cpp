@@ -129,8 +129,17 @@ TEST_CASE("static map: a version gap throws and leaves the replica unchanged") {
   requireSameSnapshot(replica.snapshot(), map.snapshot());
 }
 
+namespace {
+// The cells alone (min_spacing 0): 0.05 m cells, 0.2 m regions.
+StaticMapConfig cellsOnly() {
+  StaticMapConfig c;
+  c.min_spacing = 0;
+  return c;
+}
+}  // namespace
+
 TEST_CASE("static map: one point per resolution cell, the first seen") {
-  StaticMap map;  // 0.05 m cells, 0.2 m regions
+  StaticMap map(cellsOnly());
   const MapDelta d = map.update(
       {Vector3d(0.01, 0.01, 0.01), Vector3d(0.04, 0.04, 0.04), Vector3d(0.06, 0.01, 0.01),
        Vector3d(-0.01, -0.01, -0.01), Vector3d(-0.04, -0.02, -0.03)},
@@ -148,7 +157,7 @@ TEST_CASE("static map: one point per resolution cell, the first seen") {
 }
 
 TEST_CASE("static map: a dynamic point clears only its own removal region") {
-  StaticMap map;
+  StaticMap map(cellsOnly());
   std::vector<Vector3d> grid;  // one point per 0.05 m cell over x, y in [-0.4, 0.4), z = 0.01
   for (int i = -8; i < 8; ++i)
     for (int j = -8; j < 8; ++j) grid.push_back(Vector3d(0.025 + 0.05 * i, 0.025 + 0.05 * j, 0.01));
@@ -220,7 +229,7 @@ TEST_CASE("static map: one point per cell, the first seen, when a scan returns t
 }
 
 TEST_CASE("static map: memoryBytes follows the points, in the map and in its replica") {
-  StaticMap map;
+  StaticMap map(cellsOnly());
   StaticMapReplica replica;
   const size_t empty = map.memoryBytes();
   std::vector<Vector3d> points;
@@ -242,4 +251,71 @@ TEST_CASE("static map: memoryBytes follows the points, in the map and in its rep
   CHECK(map.size() == 0);
   CHECK(map.memoryBytes() < full - 10000 * sizeof(Eigen::Vector3f));
   CHECK(replica.memoryBytes() < replica_full - 10000 * sizeof(Eigen::Vector3f));
+}
+
+TEST_CASE("static map: a point in a free cell stays out when a kept point is within min_spacing") {
+  StaticMap map;  // 0.05 m cells, 0.2 m regions, min_spacing 0.05
+  const MapDelta d = map.update({Vector3d(0.04, 0.01, 0.01),    // kept
+                                 Vector3d(0.06, 0.01, 0.01),    // next cell, 0.02 m away: out
+                                 Vector3d(0.101, 0.01, 0.01),   // 0.061 m away: kept
+                                 Vector3d(0.21, 0.01, 0.01),    // next region, 0.109 away: kept
+                                 Vector3d(0.19, 0.012, 0.01)},  // 0.02 m across the region face
+                                {});
+  REQUIRE(d.added.size() == 3);
+  CHECK(d.added[0] == Eigen::Vector3f(0.04f, 0.01f, 0.01f));
+  CHECK(d.added[1] == Eigen::Vector3f(0.101f, 0.01f, 0.01f));
+  CHECK(d.added[2] == Eigen::Vector3f(0.21f, 0.01f, 0.01f));
+  CHECK(map.crowdedPoints() == 2);
+  // Across a region corner (the diagonal neighbour region) and across updates.
+  CHECK(map.update({Vector3d(0.99, 0.99, 0.99)}, {}).added.size() == 1);  // region (4, 4, 4)
+  CHECK(map.update({Vector3d(1.01, 1.01, 1.01)}, {}).added.empty());      // (5, 5, 5), 0.035 m
+  CHECK(map.crowdedPoints() == 3);
+  // A removed region no longer crowds: its space is free again.
+  map.update({}, {Vector3d(0.9, 0.9, 0.9)});
+  CHECK(map.update({Vector3d(1.01, 1.01, 1.01)}, {}).added.size() == 1);
+
+  // Every point kept out has a kept point within min_spacing, and kept points are at least that
+  // far apart: noisy samples of a plane, seen over and over.
+  StaticMap plane;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<Vector3d> all;
+  size_t after_first = 0;
+  for (int scan = 0; scan < 20; ++scan) {
+    std::vector<Vector3d> pts;
+    for (int i = 0; i < 5000; ++i) pts.push_back(Vector3d(u(rng), u(rng), noise(rng)));
+    plane.update(pts, {});
+    all.insert(all.end(), pts.begin(), pts.end());
+    if (scan == 0) after_first = plane.size();
+  }
+  const MapSnapshot s = plane.snapshot();
+  for (size_t i = 0; i < s.points.size(); ++i)
+    for (size_t j = i + 1; j < s.points.size(); ++j)
+      REQUIRE((s.points[i] - s.points[j]).norm() >= 0.05f * (1 - 1e-6f));
+  for (size_t i = 0; i < all.size(); i += 37) {
+    float nearest = 1e9f;
+    for (const Eigen::Vector3f& q : s.points)
+      nearest = std::min(nearest, (q - all[i].cast<float>()).norm());
+    REQUIRE(nearest < 0.05f * std::sqrt(3.0f));  // within the cell diagonal, or the spacing
+  }
+  // The map saturates: the cells alone would keep adding the noise's tails.
+  StaticMap cells(cellsOnly());
+  for (size_t i = 0; i < all.size(); i += 5000)
+    cells.update(std::vector<Vector3d>(all.begin() + i, all.begin() + i + 5000), {});
+  INFO("spacing: " << after_first << " after one scan, " << plane.size()
+                   << " after 20; cells: " << cells.size());
+  CHECK(plane.size() < 0.6 * cells.size());
+}
+
+TEST_CASE("static map: min_spacing must lie in [0, removal_voxel]") {
+  StaticMapConfig c;
+  c.min_spacing = 0.2;
+  CHECK_NOTHROW(StaticMap(c));
+  c.min_spacing = 0.21;
+  CHECK_THROWS_AS(StaticMap(c), std::invalid_argument);
+  c.min_spacing = -0.01;
+  CHECK_THROWS_AS(StaticMap(c), std::invalid_argument);
+  c.min_spacing = kNaN;
+  CHECK_THROWS_AS(StaticMap(c), std::invalid_argument);
 }

@@ -207,3 +207,27 @@ TEST_CASE("voxel map: memoryBytes grows with the voxels and is bounded by the ca
   CHECK(capped.voxelCount() == 5);
   CHECK(capped.memoryBytes() < 1.5 * five.memoryBytes());
 }
+
+TEST_CASE(
+    "voxel map: an established plane keeps no more room for points than its next refit needs") {
+  // One voxel, one plane established by a first scan of 64 points, then fed 3 points a scan: it
+  // keeps only the points since its last refit (a few, at about 100 points), so its memory is
+  // that of its node and plane plus a little, not the room the first 64 points took (2.5 KB).
+  std::mt19937 rng(9);
+  VoxelMap map(VoxelMapConfig{});
+  const Eigen::Vector3d sensor(0.5, 0.5, 3);
+  map.insert(rectangle(2, 0.5, {0.05, 0.05}, {0.95, 0.95}, 0.12, sensor, rng));  // 64 points
+  REQUIRE(map.planeCount() == 1);
+  size_t most = 0;
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  for (int scan = 0; scan < 20; ++scan) {
+    std::vector<PointWithCov> few;
+    for (int i = 0; i < 3; ++i) few.push_back(measure({u(rng), u(rng), 0.5}, sensor, rng));
+    map.insert(few);
+    most = std::max(most, map.memoryBytes());
+  }
+  CHECK(map.planeCount() == 1);
+  // The node (1 KB), its match plane (0.5 KB), the hash buckets and scratch: about 3 KB.
+  INFO("most " << most << " B");
+  CHECK(most < 3500);
+}

@@ -14,8 +14,11 @@ import json
 import os
 import re
 import signal
+import socket
+import statistics
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -78,12 +81,54 @@ def daemon_counters(log_text):
     counters = dict(zip(keys, (int(v) for v in m.groups())))
     # The memory part of the same line: the process's RSS and the estimator's maps (MB).
     tail = log_text[m.end():].splitlines()[0] if log_text[m.end():] else ""
-    mem = re.search(r"memory MB: process (\d+), long-term map (\d+), temporal window (\d+), "
-                    r"static map (\d+)", tail)
+    mem = MEMORY_RE.search(tail)
     if mem:
-        counters["memory_mb"] = dict(zip(["process", "long_term_map", "temporal_window",
-                                          "static_map"], (int(v) for v in mem.groups())))
+        counters["memory_mb"] = dict(zip(MEMORY_KEYS, (int(v) for v in mem.groups())))
     return counters
+
+
+MEMORY_RE = re.compile(r"memory MB: process (\d+), long-term map (\d+), temporal window (\d+), "
+                       r"static map (\d+)")
+MEMORY_KEYS = ["process", "long_term_map", "temporal_window", "static_map"]
+
+
+class NotifyListener:
+    """A NOTIFY_SOCKET for stliod: it sends STATUS= (its counters and memory) every 0.2 s, as it
+    would to systemd. Keeps the latest memory figures."""
+
+    def __init__(self, path):
+        path.unlink(missing_ok=True)
+        self.path = path
+        self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+        self.sock.bind(str(path))
+        self.sock.settimeout(0.5)
+        self.memory = None
+        self.running = True
+        self.thread = threading.Thread(target=self.loop, daemon=True)
+        self.thread.start()
+
+    def loop(self):
+        while self.running:
+            try:
+                text = self.sock.recv(65536).decode(errors="replace")
+            except socket.timeout:
+                continue
+            except OSError:
+                return
+            m = MEMORY_RE.search(text)
+            if m:
+                self.memory = dict(zip(MEMORY_KEYS, (int(v) for v in m.groups())))
+
+    def close(self):
+        self.running = False
+        self.thread.join(timeout=2)
+        self.sock.close()
+        self.path.unlink(missing_ok=True)
+
+
+def window_median(samples, start, end):
+    values = [r for t, r in samples if start <= t <= end]
+    return statistics.median(values) if values else None
 
 
 def replay_counts(log_text):
@@ -109,9 +154,11 @@ def main(argv):
                       (f"snapshot_period: {args.snapshot_period!r}\n"
                        if args.snapshot_period is not None else ""))
     daemon_log = logs / "stliod.log"
+    notify = NotifyListener((out / "notify.sock").resolve())  # sd_notify needs an absolute path
     daemon = subprocess.Popen([str(args.programs["daemon"]), "--config", str(config),
                                "--state-dir", str(out / "state")],
-                              stdout=open(daemon_log, "w"), stderr=subprocess.STDOUT)
+                              stdout=open(daemon_log, "w"), stderr=subprocess.STDOUT,
+                              env=dict(os.environ, NOTIFY_SOCKET=str(notify.path)))
     time.sleep(1.0)  # subscribed before the replay starts
     replay_log = logs / "replay.log"
     replay = subprocess.Popen([str(args.programs["replay"]), str(out / "sim" / "data.bag"),
@@ -120,15 +167,19 @@ def main(argv):
     start = time.monotonic()
     series = []
     expected = args.duration / args.rate
+    components = []  # [t, {component: MB}] from stliod's STATUS
     while replay.poll() is None:
         series.append([round(time.monotonic() - start, 1), rss_mb(daemon.pid)])
-        ab.log(f"soak: {series[-1][0]:.0f} / {expected:.0f} s, stliod RSS {series[-1][1]:.0f} MB")
+        components.append([series[-1][0], notify.memory])
+        ab.log(f"soak: {series[-1][0]:.0f} / {expected:.0f} s, stliod RSS {series[-1][1]:.0f} MB"
+               f", maps {notify.memory}")
         time.sleep(args.sample)
     replay_seconds = time.monotonic() - start
     series.append([round(replay_seconds, 1), rss_mb(daemon.pid)])
     time.sleep(2.0)  # the last scans through the pipeline
     daemon.send_signal(signal.SIGTERM)
     daemon_code = daemon.wait(timeout=300)
+    notify.close()
     counters = daemon_counters(daemon_log.read_text())
     clouds, imu = replay_counts(replay_log.read_text())
 
@@ -138,6 +189,13 @@ def main(argv):
     peak_after = max(r for _, r in after) if after else None
     final = samples[-1][1] if samples else None
     growth = (peak_after / reference - 1) * 100 if reference else None
+    # Less sensitive to a snapshot in transit: the median of the minute after the warm-up
+    # against that of the last minute.
+    t0 = args.warmup * replay_seconds
+    first_minute = window_median(samples, t0, t0 + 60)
+    last_minute = window_median(samples, replay_seconds - 60, replay_seconds)
+    median_growth = (last_minute / first_minute - 1) * 100 if first_minute and last_minute \
+        else None
     accounted = counters is not None and clouds is not None and \
         counters["received"] == clouds and \
         counters["published"] + counters["dropped"] == counters["received"]
@@ -147,7 +205,11 @@ def main(argv):
               "daemon": counters, "every_scan_accounted": accounted,
               "warmup_share": args.warmup, "rss_mb_after_warmup": reference,
               "rss_mb_peak_after_warmup": peak_after, "rss_mb_final": final,
-              "rss_growth_after_warmup_percent": growth, "rss_series": series}
+              "rss_growth_after_warmup_percent": growth,
+              "rss_mb_median_first_minute_after_warmup": first_minute,
+              "rss_mb_median_last_minute": last_minute,
+              "rss_median_growth_percent": median_growth, "rss_series": series,
+              "memory_mb_series": components}
     (out / "soak.json").write_text(json.dumps(result, indent=2) + "\n")
     print("| sequence | rate | wall s | clouds published | received | processed + refused "
           "| dropped | all accounted | RSS MB after warm-up | peak after | final | growth |")
@@ -157,6 +219,12 @@ def main(argv):
           f"{replay_seconds:.0f} | {clouds} | {c.get('received')} | {c.get('published')} | "
           f"{c.get('dropped')} | {accounted} | {ab.fmt(reference, '.0f')} | "
           f"{ab.fmt(peak_after, '.0f')} | {ab.fmt(final, '.0f')} | {ab.fmt(growth, '.1f')} % |")
+    print(f"RSS median, first minute after the warm-up {ab.fmt(first_minute, '.0f')} MB, last "
+          f"minute {ab.fmt(last_minute, '.0f')} MB: {ab.fmt(median_growth, '.1f')} %")
+    warm = next((m for t, m in components if m and t >= t0), None)
+    if warm:
+        print("stliod after the warm-up, MB: " +
+              ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in warm.items()))
     if c.get("memory_mb"):
         print("stliod at its stop, MB: " +
               ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in c["memory_mb"].items()))

@@ -108,6 +108,7 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
   const StaticMapConfig& sm = l.mapping.map;
   j["static_map"] = {{"resolution", sm.resolution},
                      {"removal_voxel", sm.removal_voxel},
+                     {"min_spacing", sm.min_spacing},
                      {"max_points", sm.max_points}};
   return j;
 }

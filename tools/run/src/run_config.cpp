@@ -280,6 +280,10 @@ void readStaticMap(StrictMap m, StaticMapConfig& c) {
   if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 0.5 || ratio > 4.5)
     throw ConfigError(m.where("removal_voxel") + ": must be 1, 2, 3 or 4 times resolution (got " +
                       std::to_string(c.removal_voxel) + " m)");
+  c.min_spacing = m.nonNegative("min_spacing", c.min_spacing);
+  if (!(c.min_spacing >= 0) || c.min_spacing > c.removal_voxel)
+    throw ConfigError(m.where("min_spacing") + ": must be at most removal_voxel (got " +
+                      std::to_string(c.min_spacing) + ")");
   c.max_points = count(m, "max_points", c.max_points);
   m.finish();
 }

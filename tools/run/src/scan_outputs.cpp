@@ -110,6 +110,7 @@ void ScanOutputs::startReplicaFrom(const MapSnapshot& snapshot) {
 
 void ScanOutputs::writeStaticMap(const StaticMap& map) {
   writeStaticMap(map.snapshot(), map.refusedPoints());
+  summary_.static_map.crowded_points = map.crowdedPoints();
 }
 
 void writeMapPcd(const std::string& path, const MapSnapshot& map) {

@@ -1,9 +1,10 @@
 #pragma once
 // The static map: world-frame points at `resolution` (one kept point per cell of that edge, the
-// first seen), fed with STATIC points only. A region that later proves dynamic (a DYNAMIC point
-// falls in it) loses every point it holds: regions are voxels of `removal_voxel` edge, an integer
-// multiple (1 to 4) of the resolution, so a region's cells fit one 64-bit occupancy mask and a
-// point costs one hash lookup (none when it falls in the same region as the point before).
+// first seen, and none within `min_spacing` of a kept one), fed with STATIC points only. A region
+// that later proves dynamic (a DYNAMIC point falls in it) loses every point it holds: regions are
+// voxels of `removal_voxel` edge, an integer multiple (1 to 4) of the resolution, so a region's
+// cells fit one 64-bit occupancy mask and a point costs one hash lookup (none when it falls in the
+// same region as the point before).
 //
 // Every update returns a delta (points added, regions removed, version) that a consumer applies
 // with StaticMapReplica to hold exactly the same map; snapshot() gives the whole map at once.
@@ -19,6 +20,13 @@ struct StaticMapConfig {
   double resolution = 0.05;      // m: a point in a cell that already holds one is dropped
   double removal_voxel = 0.2;    // m: edge of the regions a DYNAMIC point clears, 1-4 x resolution
   size_t max_points = 50000000;  // hard cap (about 1.5 GB): further points are refused, counted
+  // m: a point whose cell is free still stays out when a kept point lies closer than this (up to
+  // float rounding). The cells alone let a surface fill layer after layer as the noise's tails
+  // reach the cells beside it, so the map of a place kept growing the longer it was seen (60 s of
+  // street_walk VLP-16: 2.43 M points with the cells alone, 1.09 M with the spacing). A point
+  // offered and not kept has a kept point within max(spacing, cell diagonal). 0: the cells
+  // alone. At most removal_voxel (the search stays within a few regions).
+  double min_spacing = 0.05;
 };
 
 struct RegionKey {
@@ -44,8 +52,8 @@ struct MapSnapshot {
 
 class StaticMap {
  public:
-  // Throws std::invalid_argument unless resolution > 0 and removal_voxel / resolution is 1, 2, 3
-  // or 4.
+  // Throws std::invalid_argument unless resolution > 0, removal_voxel / resolution is 1, 2, 3
+  // or 4, and 0 <= min_spacing <= removal_voxel.
   explicit StaticMap(const StaticMapConfig& config = {});
   ~StaticMap();
   StaticMap(StaticMap&&) noexcept;
@@ -60,6 +68,7 @@ class StaticMap {
   uint64_t version() const;
   size_t size() const;
   size_t refusedPoints() const;  // at the cap, ever
+  size_t crowdedPoints() const;  // kept out by min_spacing (their cell was free), ever
   size_t memoryBytes() const;    // heap held (an estimate from capacities), O(regions)
   const StaticMapConfig& config() const { return config_; }
 

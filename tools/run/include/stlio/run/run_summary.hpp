@@ -27,6 +27,7 @@ struct StaticMapSummary {
   uint64_t added_points = 0;       // over all deltas
   uint64_t removed_regions = 0;    // over all deltas
   uint64_t refused_points = 0;     // at the map's cap
+  uint64_t crowded_points = 0;     // kept out by static_map.min_spacing (their cell was free)
   bool replica_identical = false;  // the map rebuilt from the deltas equals the saved one
 };
 
