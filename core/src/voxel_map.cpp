@@ -178,6 +178,12 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
 size_t VoxelMap::voxelCount() const { return impl_->index.size(); }
 size_t VoxelMap::planeCount() const { return impl_->planes; }
 
+size_t VoxelMap::nodeCount() const {
+  size_t nodes = 0;
+  for (const auto& [key, entry] : impl_->index) nodes += impl_->trees[entry.slot].nodeCount();
+  return nodes;
+}
+
 size_t VoxelMap::memoryBytes() const {
   const Impl& m = *impl_;
   // A robin_map bucket: the value and its distance from the ideal bucket, padded.

@@ -26,7 +26,7 @@ constexpr int kEstablishedPlanePoints = 50;
 // scan, so this skips most refits.
 constexpr int kRefitGrowthInverse = 16;  // 1/16 = 6 %
 
-// Nodes a tree's storage grows by when full (see childFor).
+// Nodes a tree's storage grows by when full (see makeChild).
 constexpr size_t kNodeGrowth = 4;
 
 // An established plane refits once it holds this many points since its last refit, even before
@@ -71,7 +71,38 @@ void VoxelTree::add(const Eigen::Vector3d& point, const Eigen::Matrix3d& cov,
 }
 
 void VoxelTree::addToNode(int32_t index, const StoredPoint& point, const TreeParams& params) {
-  while (nodes_[index].state == NodeState::kSplit) index = childFor(index, point.local);
+  while (nodes_[index].state == NodeState::kSplit) {
+    const int octant = octantOf(nodes_[index], point.local);
+    const int32_t child = nodes_[index].children[octant];
+    if (child >= 0) {
+      index = child;
+      continue;
+    }
+    // An octant without a node: its points wait in the split node until they are enough for a
+    // fit (a node is 1 KB; most octants stray points open never get that many).
+    const int32_t waiting = -1 - child;
+    if (waiting + 1 < params.min_points) {
+      nodes_[index].points.push_back(point);
+      nodes_[index].children[octant] = -1 - (waiting + 1);
+      return;
+    }
+    // Enough: the child gets the waiting points in their order, then this one, exactly as if it
+    // had existed from the first (same moments, scan count and fit).
+    std::vector<StoredPoint> earlier;
+    std::vector<StoredPoint>& parked = nodes_[index].points;
+    const Node& parent = nodes_[index];
+    auto keep = parked.begin();
+    for (auto it = parked.begin(); it != parked.end(); ++it) {
+      if (octantOf(parent, it->local) == octant)
+        earlier.push_back(*it);
+      else
+        *keep++ = *it;
+    }
+    parked.erase(keep, parked.end());
+    const int32_t made = makeChild(index, octant);
+    for (const StoredPoint& p : earlier) addToNode(made, p, params);
+    index = made;
+  }
   Node& node = nodes_[index];
   if (node.frozen) return;
   // Points arrive batch by batch (a split pushes them down in arrival order too), so a change
@@ -111,14 +142,16 @@ void VoxelTree::addToNode(int32_t index, const StoredPoint& point, const TreePar
   }
 }
 
-int32_t VoxelTree::childFor(int32_t index, const Eigen::Vector3f& local) {
-  const Node& parent = nodes_[index];
+int VoxelTree::octantOf(const Node& parent, const Eigen::Vector3f& local) {
   int octant = 0;
   for (int a = 0; a < 3; ++a) {
     if (static_cast<double>(local(a)) >= parent.center(a)) octant |= 1 << a;
   }
-  if (parent.children[octant] >= 0) return parent.children[octant];
+  return octant;
+}
 
+int32_t VoxelTree::makeChild(int32_t index, int octant) {
+  const Node& parent = nodes_[index];
   // A child's centre is a quarter of its parent's edge away from the parent's centre.
   const double offset = std::ldexp(voxel_size_, -(parent.layer + 2));
   Node child;

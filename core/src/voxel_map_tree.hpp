@@ -45,10 +45,14 @@ struct Node {
   int fitted_points = 0;       // points in the last fit
   uint32_t last_batch = 0;     // the latest insert() that gave the node a point
   int32_t scans = 0;           // distinct insert() calls that gave it its points
-  std::array<int32_t, 8> children{-1, -1, -1, -1, -1, -1, -1, -1};  // -1: octant not created
+  // Per octant: the child's index, or -1 - k when it has no node yet and k of its points wait in
+  // this (split) node's `points` (fewer than min_points: see addToNode).
+  std::array<int32_t, 8> children{-1, -1, -1, -1, -1, -1, -1, -1};
   PlaneMoments moments;
-  std::vector<StoredPoint> points;  // for a possible split (see kEstablishedPlanePoints)
-  Plane plane;                      // when state == kPlane; centre in world coordinates
+  // A leaf's, for a possible split (see kEstablishedPlanePoints); a split node's: the points of
+  // its octants without a node yet.
+  std::vector<StoredPoint> points;
+  Plane plane;  // when state == kPlane; centre in world coordinates
 };
 
 // What match() reads of a plane leaf, contiguous per root voxel: the residual variance
@@ -96,7 +100,8 @@ class VoxelTree {
 
  private:
   void addToNode(int32_t index, const StoredPoint& point, const TreeParams& params);
-  int32_t childFor(int32_t index, const Eigen::Vector3f& local);
+  static int octantOf(const Node& parent, const Eigen::Vector3f& local);
+  int32_t makeChild(int32_t index, int octant);
   void classify(int32_t index, const TreeParams& params);
   void split(int32_t index, const TreeParams& params);
 

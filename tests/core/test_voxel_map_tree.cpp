@@ -231,3 +231,33 @@ TEST_CASE(
   INFO("most " << most << " B");
   CHECK(most < 3500);
 }
+
+TEST_CASE("voxel map: an octant's first few points wait in its split parent, then make its node") {
+  // The corner voxel of the first test splits; its octant [0.5, 1)^3 stays empty.
+  std::mt19937 rng(9);
+  const Eigen::Vector3d sensor(3, 0.5, 1.2);
+  std::vector<PointWithCov> corner =
+      rectangle(2, 0.3, {0.42, 0.03}, {0.97, 0.97}, 0.025, sensor, rng);
+  append(corner, rectangle(0, 0.4, {0.03, 0.32}, {0.97, 0.97}, 0.025, sensor, rng));
+  VoxelMap map(VoxelMapConfig{});
+  map.insert(corner);
+  const size_t planes = map.planeCount();
+  const size_t nodes = map.nodeCount();
+  // A patch at z = 0.8 in the empty octant, a few points at a time.
+  const std::vector<PointWithCov> patch =
+      rectangle(2, 0.8, {0.6, 0.6}, {0.95, 0.95}, 0.05, sensor, rng);  // 64 points
+  REQUIRE(patch.size() >= 40);
+  map.insert({patch.begin(), patch.begin() + 4});  // fewer than min_points_to_fit (5)
+  // Four stored points (40 B each), not a 1 KB node.
+  CHECK(map.nodeCount() == nodes);
+  CHECK(map.planeCount() == planes);
+  CHECK_FALSE(map.match(query(Eigen::Vector3d(0.75, 0.75, 0.81))));
+  map.insert({patch.begin() + 4, patch.end()});
+  CHECK(map.nodeCount() == nodes + 1);
+  CHECK(map.planeCount() == planes + 1);
+  const std::optional<PlaneMatch> m = map.match(query(Eigen::Vector3d(0.75, 0.75, 0.81)));
+  REQUIRE(m);
+  CHECK(std::abs(m->plane.normal.z()) > 0.99);
+  CHECK(m->plane.points == static_cast<int>(patch.size()));  // the waiting points included
+  CHECK(m->plane.scans == 2);
+}

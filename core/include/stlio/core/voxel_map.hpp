@@ -78,6 +78,7 @@ class VoxelMap {
 
   size_t voxelCount() const;
   size_t planeCount() const;
+  size_t nodeCount() const;  // octree nodes over all root voxels, O(voxels)
   // Heap the map holds (an estimate from capacities: hash buckets, octrees, their points).
   // Walks every octree: O(nodes), for status reports, not for every scan.
   size_t memoryBytes() const;
