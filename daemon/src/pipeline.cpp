@@ -226,6 +226,7 @@ struct Pipeline::Impl {
         attach(in_flight, lio.processNext(poseReady(in_flight)));
         heartbeat_ns[1] = nowNs();  // progress, not loop turns: overload is not a hang
         takeInputs(lio, in_flight);
+        sampleMemory(lio, false);  // an estimator that is behind never idles
       }
       emitUndecodedFront(in_flight);
       if (upstream_done && !accepting && imu_queue.size_approx() == 0 &&

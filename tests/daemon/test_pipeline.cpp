@@ -101,6 +101,7 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
 
   CollectingSink sink;
   const size_t broken = 20;  // this cloud loses half its data: not decodable
+  daemon::Pipeline::Counters at_stop;
   {
     daemon::Pipeline pipeline(config, sink);
     // IMU from its own thread, as the two DDS callbacks would.
@@ -115,6 +116,7 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
     imu_thread.join();
     pipeline.stop();
     const daemon::Pipeline::Counters c = pipeline.counters();
+    at_stop = c;
     CHECK(c.scans_received == rec.clouds.size());
     CHECK(c.scans_dropped == 0);
     CHECK(c.scans_rejected == 1);
@@ -148,6 +150,20 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
   CHECK(sink.statuses.size() >= 2);
   CHECK(sink.statuses.back().state == "stopping");
   CHECK(sink.statuses.back().scans_processed == rec.clouds.size());
+  // Memory: the process's, and the maps' as sampled when the estimator finished.
+  CHECK(at_stop.process_rss_bytes > 0);
+  CHECK(at_stop.long_term_map_bytes > 0);
+  CHECK(at_stop.temporal_window_bytes > 0);
+  CHECK(at_stop.static_map_bytes > 0);
+  const std::vector<dds::MemoryUse>& memory = sink.statuses.back().memory;
+  REQUIRE(memory.size() == 4);
+  CHECK(memory[0].component == "process_rss");
+  CHECK(memory[0].bytes > 0);
+  CHECK(memory[1].component == "long_term_map");
+  CHECK(memory[1].bytes == at_stop.long_term_map_bytes);
+  CHECK(memory[2].component == "temporal_window");
+  CHECK(memory[3].component == "static_map");
+  CHECK(memory[3].bytes == at_stop.static_map_bytes);
 
   // Every pose went to the sink once, early: right before its scan's output (nothing of another
   // scan in between), and equal to the pose in that output.

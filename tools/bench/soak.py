@@ -184,14 +184,17 @@ def main(argv):
     clouds, imu = replay_counts(replay_log.read_text())
 
     samples = [(t, r) for t, r in series if r is not None]
-    after = [(t, r) for t, r in samples if t >= args.warmup * replay_seconds]
+    # The run starts with the daemon's first scan (the replay may take half a minute to open a
+    # large bag whose pages are not cached): its maps' memory turns non-zero then.
+    first = next((t for t, m in components if m and m.get("long_term_map")), 0.0)
+    t0 = first + args.warmup * (replay_seconds - first)
+    after = [(t, r) for t, r in samples if t >= t0]
     reference = after[0][1] if after else None
     peak_after = max(r for _, r in after) if after else None
     final = samples[-1][1] if samples else None
     growth = (peak_after / reference - 1) * 100 if reference else None
     # Less sensitive to a snapshot in transit: the median of the minute after the warm-up
     # against that of the last minute.
-    t0 = args.warmup * replay_seconds
     first_minute = window_median(samples, t0, t0 + 60)
     last_minute = window_median(samples, replay_seconds - 60, replay_seconds)
     median_growth = (last_minute / first_minute - 1) * 100 if first_minute and last_minute \
@@ -203,7 +206,8 @@ def main(argv):
               "rate": args.rate, "replay_seconds": replay_seconds, "replay_exit": replay.returncode,
               "daemon_exit": daemon_code, "replay_clouds": clouds, "replay_imu": imu,
               "daemon": counters, "every_scan_accounted": accounted,
-              "warmup_share": args.warmup, "rss_mb_after_warmup": reference,
+              "warmup_share": args.warmup, "first_scan_s": first, "warmup_end_s": t0,
+              "rss_mb_after_warmup": reference,
               "rss_mb_peak_after_warmup": peak_after, "rss_mb_final": final,
               "rss_growth_after_warmup_percent": growth,
               "rss_mb_median_first_minute_after_warmup": first_minute,
