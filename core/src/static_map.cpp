@@ -103,33 +103,37 @@ struct StaticMap::Impl {
   // Whether a kept point lies within `spacing` of p, whose cell has global coordinates g (region
   // key * cells_per_edge + cell in the region). Only regions that hold an occupied cell within
   // `window` cells of g are searched, point by point.
-  bool crowded(const Eigen::Vector3f& p, const std::array<int32_t, 3>& g,
+  // 64-bit cell coordinates: a region key near the 2^30 limit of voxelKeyOf times 4 cells
+  // would overflow 32 bits.
+  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g,
                RecentKeys<>& recent) const {
     if (!(spacing > 0)) return false;
-    const int32_t n = cells_per_edge;
-    const auto regionOfCell = [n](int32_t c) { return c >= 0 ? c / n : -((-c - 1) / n) - 1; };
-    std::array<int32_t, 3> lo, hi;
+    const int64_t n = cells_per_edge;
+    const auto regionOfCell = [n](int64_t c) { return c >= 0 ? c / n : -((-c - 1) / n) - 1; };
+    std::array<int64_t, 3> lo, hi;
     for (int a = 0; a < 3; ++a) {
       lo[a] = regionOfCell(g[a] - window);
       hi[a] = regionOfCell(g[a] + window);
     }
-    for (int32_t rx = lo[0]; rx <= hi[0]; ++rx)
-      for (int32_t ry = lo[1]; ry <= hi[1]; ++ry)
-        for (int32_t rz = lo[2]; rz <= hi[2]; ++rz) {
-          const uint32_t slot = lookup(RegionKey{rx, ry, rz}, recent);
+    for (int64_t rx = lo[0]; rx <= hi[0]; ++rx)
+      for (int64_t ry = lo[1]; ry <= hi[1]; ++ry)
+        for (int64_t rz = lo[2]; rz <= hi[2]; ++rz) {
+          const RegionKey key{static_cast<int32_t>(rx), static_cast<int32_t>(ry),
+                              static_cast<int32_t>(rz)};
+          const uint32_t slot = lookup(key, recent);
           if (slot == kAbsent) continue;
           const Region& r = slots[slot];
           // The window's cells inside this region, as a mask of its cell bits.
-          const int32_t base[3] = {rx * n, ry * n, rz * n};
-          int32_t from[3], to[3];
+          const int64_t base[3] = {rx * n, ry * n, rz * n};
+          int from[3], to[3];  // within the region: 0 .. n - 1
           for (int a = 0; a < 3; ++a) {
-            from[a] = std::max(g[a] - window - base[a], 0);
-            to[a] = std::min(g[a] + window - base[a], n - 1);
+            from[a] = static_cast<int>(std::max<int64_t>(g[a] - window - base[a], 0));
+            to[a] = static_cast<int>(std::min<int64_t>(g[a] + window - base[a], n - 1));
           }
           const uint64_t row = (uint64_t{1} << (to[2] - from[2] + 1)) - 1;
           uint64_t mask = 0;
-          for (int32_t x = from[0]; x <= to[0]; ++x)
-            for (int32_t y = from[1]; y <= to[1]; ++y) mask |= row << ((x * n + y) * n + from[2]);
+          for (int x = from[0]; x <= to[0]; ++x)
+            for (int y = from[1]; y <= to[1]; ++y) mask |= row << ((x * n + y) * n + from[2]);
           if (!(r.cells & mask)) continue;
           for (const Eigen::Vector3f& q : r.points)
             if ((q - p).squaredNorm() < spacing2) return true;
@@ -192,12 +196,12 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
     const Eigen::Vector3d local =
         f.cast<double>() * m.inverse_resolution - Eigen::Vector3d(k->x, k->y, k->z) * double(n);
     const int32_t key[3] = {k->x, k->y, k->z};
-    std::array<int32_t, 3> g;
+    std::array<int64_t, 3> g;
     int bit = 0;
     for (int a = 0; a < 3; ++a) {
       const int c = std::clamp(static_cast<int>(std::floor(local(a))), 0, n - 1);
       bit = bit * n + c;
-      g[a] = key[a] * n + c;
+      g[a] = int64_t{key[a]} * n + c;
     }
     const uint64_t cell = uint64_t{1} << bit;
     if (slot != Impl::kAbsent && (m.slots[slot].cells & cell)) continue;

@@ -319,3 +319,11 @@ TEST_CASE("static map: min_spacing must lie in [0, removal_voxel]") {
   c.min_spacing = kNaN;
   CHECK_THROWS_AS(StaticMap(c), std::invalid_argument);
 }
+
+TEST_CASE("static map: the spacing search is well defined far from the origin") {
+  // Region keys near voxelKeyOf's 2^30 limit times 4 cells pass 32 bits (UBSan checks it).
+  StaticMap map;
+  const MapDelta d = map.update({Vector3d(2.1e8, -2.1e8, 5), Vector3d(2.1e8 + 64, -2.1e8, 5)}, {});
+  CHECK(d.added.size() == 2);  // 64 m apart (floats there are 16 m apart)
+  CHECK(map.update({Vector3d(2.1e8, -2.1e8, 5)}, {}).added.empty());
+}
