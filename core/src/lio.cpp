@@ -338,12 +338,17 @@ size_t Lio::queuedScans() const { return impl_->scans.size(); }
 const VoxelMap& Lio::map() const { return impl_->map; }
 const StaticMap& Lio::staticMap() const { return impl_->mapping.map(); }
 
-LioMemory Lio::memory() const {
+LioMemory memoryOf(const VoxelMap& long_term_map, const DynamicDetector& detector,
+                   const StaticMap& static_map) {
   LioMemory m;
-  m.long_term_map = impl_->map.memoryBytes();
-  m.temporal_window = impl_->detector.memoryBytes();
-  m.static_map = impl_->mapping.map().memoryBytes();
+  m.long_term_map = long_term_map.memoryBytes();
+  m.temporal_window = detector.memoryBytes();
+  m.static_map = static_map.memoryBytes();
   return m;
+}
+
+LioMemory Lio::memory() const {
+  return memoryOf(impl_->map, impl_->detector, impl_->mapping.map());
 }
 
 ScanResult Lio::processNext(const PoseReady& on_pose) {

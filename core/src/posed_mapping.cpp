@@ -143,11 +143,7 @@ ScanResult PosedMapping::process(const Scan& scan, const PoseTrack& track) {
 const StaticMap& PosedMapping::staticMap() const { return impl_->mapping.map(); }
 
 LioMemory PosedMapping::memory() const {
-  LioMemory m;
-  m.long_term_map = impl_->map.memoryBytes();
-  m.temporal_window = impl_->detector.memoryBytes();
-  m.static_map = impl_->mapping.map().memoryBytes();
-  return m;
+  return memoryOf(impl_->map, impl_->detector, impl_->mapping.map());
 }
 
 }  // namespace stlio

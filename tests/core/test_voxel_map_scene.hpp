@@ -47,6 +47,18 @@ inline void append(std::vector<PointWithCov>& to, const std::vector<PointWithCov
   to.insert(to.end(), from.begin(), from.end());
 }
 
+// Where the corner voxel is scanned from.
+inline Eigen::Vector3d cornerSensor() { return {3, 0.5, 1.2}; }
+
+// A floor (z = 0.3) meeting a wall (x = 0.4) inside the single root voxel [0, 1)^3, 2.5 cm apart.
+inline std::vector<PointWithCov> cornerPoints(std::mt19937& rng) {
+  const Eigen::Vector3d sensor = cornerSensor();
+  std::vector<PointWithCov> points =
+      rectangle(2, 0.3, {0.42, 0.03}, {0.97, 0.97}, 0.025, sensor, rng);
+  append(points, rectangle(0, 0.4, {0.03, 0.32}, {0.97, 0.97}, 0.025, sensor, rng));
+  return points;
+}
+
 // Where the room is scanned from, and the queries' noise is modelled from.
 inline Eigen::Vector3d roomSensor() { return {4, 4, 1.5}; }
 

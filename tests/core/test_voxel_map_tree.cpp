@@ -13,12 +13,8 @@ using namespace stlio;
 using namespace stlio::voxel_map_test;
 
 TEST_CASE("voxel map: a corner voxel subdivides into planar children") {
-  // A floor (z = 0.3) meeting a wall (x = 0.4) inside the single root voxel [0, 1)^3.
   std::mt19937 rng(9);
-  const Eigen::Vector3d sensor(3, 0.5, 1.2);
-  std::vector<PointWithCov> points =
-      rectangle(2, 0.3, {0.42, 0.03}, {0.97, 0.97}, 0.025, sensor, rng);
-  append(points, rectangle(0, 0.4, {0.03, 0.32}, {0.97, 0.97}, 0.025, sensor, rng));
+  const std::vector<PointWithCov> points = cornerPoints(rng);
   REQUIRE_FALSE(fitPlane(points, 0.01));  // as a whole the voxel is not planar
   VoxelMap map(VoxelMapConfig{});
   map.insert(points);
@@ -40,10 +36,7 @@ TEST_CASE("voxel map: a corner voxel subdivides into planar children") {
 
 TEST_CASE("voxel map: at max_layer a non-planar node stays without a plane") {
   std::mt19937 rng(9);
-  const Eigen::Vector3d sensor(3, 0.5, 1.2);
-  std::vector<PointWithCov> points =
-      rectangle(2, 0.3, {0.42, 0.03}, {0.97, 0.97}, 0.025, sensor, rng);
-  append(points, rectangle(0, 0.4, {0.03, 0.32}, {0.97, 0.97}, 0.025, sensor, rng));
+  const std::vector<PointWithCov> points = cornerPoints(rng);
   VoxelMapConfig config;
   config.max_layer = 0;  // the root cannot split
   VoxelMap map(config);
@@ -235,17 +228,13 @@ TEST_CASE(
 TEST_CASE("voxel map: an octant's first few points wait in its split parent, then make its node") {
   // The corner voxel of the first test splits; its octant [0.5, 1)^3 stays empty.
   std::mt19937 rng(9);
-  const Eigen::Vector3d sensor(3, 0.5, 1.2);
-  std::vector<PointWithCov> corner =
-      rectangle(2, 0.3, {0.42, 0.03}, {0.97, 0.97}, 0.025, sensor, rng);
-  append(corner, rectangle(0, 0.4, {0.03, 0.32}, {0.97, 0.97}, 0.025, sensor, rng));
   VoxelMap map(VoxelMapConfig{});
-  map.insert(corner);
+  map.insert(cornerPoints(rng));
   const size_t planes = map.planeCount();
   const size_t nodes = map.nodeCount();
   // A patch at z = 0.8 in the empty octant, a few points at a time.
   const std::vector<PointWithCov> patch =
-      rectangle(2, 0.8, {0.6, 0.6}, {0.95, 0.95}, 0.05, sensor, rng);  // 64 points
+      rectangle(2, 0.8, {0.6, 0.6}, {0.95, 0.95}, 0.05, cornerSensor(), rng);  // 64 points
   REQUIRE(patch.size() >= 40);
   map.insert({patch.begin(), patch.begin() + 4});  // fewer than min_points_to_fit (5)
   // Four stored points (40 B each), not a 1 KB node.

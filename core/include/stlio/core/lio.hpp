@@ -102,6 +102,9 @@ struct LioMemory {
   size_t temporal_window = 0;  // M_t (DynamicConfig::window_seconds bounds it)
   size_t static_map = 0;       // the static map (StaticMapConfig::max_points bounds it)
 };
+// Walks every map: O(map size), about a millisecond per 10 k voxels; for status, not per scan.
+LioMemory memoryOf(const VoxelMap& long_term_map, const DynamicDetector& detector,
+                   const StaticMap& static_map);
 
 class Lio {
  public:
