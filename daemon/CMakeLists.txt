@@ -10,7 +10,6 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 add_library(stlio_daemon STATIC
   src/daemon_config.cpp
   src/pipeline.cpp
-  src/input_checks.cpp
   src/dds_publisher.cpp
   src/map_snapshots.cpp
 )

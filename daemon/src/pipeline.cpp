@@ -11,11 +11,11 @@
 #include <thread>
 #include <variant>
 
-#include "input_checks.hpp"
 #include "latency_window.hpp"
 #include "stlio/dds/scan_facts.hpp"
 #include "stlio/io/imu_convert.hpp"
 #include "stlio/run/error_log.hpp"
+#include "stlio/run/input_checks.hpp"
 #include "stlio/run/label_cloud.hpp"
 
 namespace stlio::daemon {
@@ -28,8 +28,6 @@ using Semaphore = moodycamel::spsc_sema::LightweightSemaphore;
 double msBetween(SteadyTime a, SteadyTime b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
-
-int64_t secondsToNs(double s) { return static_cast<int64_t>(s * 1e9); }
 
 // Resident set of this process (Linux /proc/self/statm), bytes; 0 when unreadable.
 uint64_t residentBytes() {
@@ -56,20 +54,10 @@ struct RawCloud {
 
 using Output = std::variant<PoseOutput, ScanOutput>;  // what the estimator hands the publisher
 
-// A sample refused by the input checks: the kind and the reason.
-struct RefusedInput : std::runtime_error {
-  RefusedInput(InputIssue i, const std::string& what) : std::runtime_error(what), issue(i) {}
-  InputIssue issue;
-};
-
 struct DecodedScan {
   ScanOutput output;         // everything but the result
   std::optional<Scan> scan;  // empty: not decoded
 };
-
-bool finite(const io::ImuMessage& m) {
-  return std::isfinite(m.angular_velocity.sum()) && std::isfinite(m.linear_acceleration.sum());
-}
 
 }  // namespace
 
@@ -83,8 +71,9 @@ struct Pipeline::Impl {
         output_queue(c.output_queue),
         status_period(c.status_period),
         max_lag(c.max_lag),
-        imu_order(secondsToNs(c.limits.max_stamp_jump)),
-        cloud_order(secondsToNs(c.limits.max_stamp_jump)) {
+        issue_log(c.log),
+        imu_checks(c.limits, c.lio.health.max_imu_gap, c.accel_unit, issue_log),
+        cloud_checks(c.limits, issue_log) {
     for (auto& h : heartbeat_ns) h = nowNs();
     decode_thread = std::thread([this] { decodeLoop(); });
     estimate_thread = std::thread([this] { estimateLoop(); });
@@ -115,25 +104,25 @@ struct Pipeline::Impl {
     d.output.input_points =
         std::visit([](const auto& m) { return run::inputPointCount(m); }, raw.message);
     d.output.arrival = raw.arrival;
-    try {
-      checkCloud(stamp_ns, d.output.input_points, raw.newest_imu_ns);
+    std::optional<run::Refusal> refused =
+        cloud_checks.beforeDecode(stamp_ns, d.output.input_points, raw.newest_imu_ns);
+    if (!refused) {
       io::DecodeStats stats;
       try {
         if (const auto* cloud = std::get_if<io::PointCloud2Message>(&raw.message))
           d.scan = io::decodePointCloud2(*cloud, config.decode, &stats);
         else
           d.scan = io::decodeLivoxCustom(std::get<io::LivoxCustomMessage>(raw.message), &stats);
+        cloud_checks.decoded(stamp_ns, *d.scan, stats);
       } catch (const io::DecodeError& e) {
-        throw RefusedInput(InputIssue::kCloudMalformed, e.what());
+        refused = cloud_checks.malformed(stamp_ns, e.what());
       }
-      cloud_order.accept(stamp_ns);
-      reportAccepted(*d.scan, stats, stamp_ns);
-    } catch (const RefusedInput& e) {
+    }
+    if (refused) {
       d.scan.reset();
       d.output.decoded = false;
-      d.output.decode_error = e.what();
+      d.output.decode_error = refused->what;
       ++scans_rejected;
-      report(e.issue, stamp_ns, "cloud refused: " + std::string(e.what()));
     }
     d.output.decode_ms = msBetween(raw.arrival, Clock::now());
     // The hand-over to the estimator is full only when the estimator is stuck inside one scan
@@ -143,72 +132,6 @@ struct Pipeline::Impl {
       return;
     }
     estimate_wake.signal();
-  }
-
-  // Throws RefusedInput for a cloud the estimator must not see (before the costly decode).
-  void checkCloud(int64_t stamp_ns, uint32_t points, int64_t imu_ns) {
-    const run::InputLimits& limits = config.limits;
-    if (points > limits.max_cloud_points)
-      throw RefusedInput(InputIssue::kCloudTooLarge,
-                         std::to_string(points) + " points, more than input.max_cloud_points " +
-                             std::to_string(limits.max_cloud_points));
-    // A stamp that does not advance (a restarted recording, a duplicate) would send the
-    // estimator back in time.
-    const std::string previous =
-        " the previous cloud's " + std::to_string(cloud_order.last()) + " ns";
-    switch (cloud_order.check(stamp_ns)) {
-      case StampOrder::Verdict::kRepeated:
-        throw RefusedInput(InputIssue::kCloudStampRepeated,
-                           "stamp " + std::to_string(stamp_ns) + " ns repeats" + previous);
-      case StampOrder::Verdict::kBackwards:
-        throw RefusedInput(InputIssue::kCloudStampBackwards,
-                           "stamp " + std::to_string(stamp_ns) + " ns is not after" + previous);
-      case StampOrder::Verdict::kJump:
-        cloud_order.holdJump(stamp_ns);
-        throw RefusedInput(InputIssue::kCloudStampJump,
-                           "stamp " + std::to_string(stamp_ns) + " ns jumps " +
-                               std::to_string((stamp_ns - cloud_order.last()) * 1e-9) + " s past" +
-                               previous +
-                               " (input.max_stamp_jump): held until the next cloud confirms it");
-      case StampOrder::Verdict::kOk:
-        break;
-    }
-    if (imu_ns == INT64_MIN) return;  // no IMU yet: the scan waits for it (max_lag)
-    const double ahead = (stamp_ns - imu_ns) * 1e-9;
-    if (ahead > limits.max_clock_offset)
-      throw RefusedInput(InputIssue::kCloudAheadOfImu,
-                         "stamped " + std::to_string(ahead) +
-                             " s after the newest IMU sample (input.max_clock_offset " +
-                             std::to_string(limits.max_clock_offset) +
-                             "): the LiDAR and IMU clocks disagree, or the IMU stopped");
-    if (-ahead > limits.max_clock_offset)
-      report(InputIssue::kCloudBehindImu, stamp_ns,
-             "cloud stamped " + std::to_string(-ahead) +
-                 " s before the newest IMU sample (input.max_clock_offset " +
-                 std::to_string(limits.max_clock_offset) +
-                 "): accepted, but check the LiDAR-IMU time synchronisation");
-  }
-
-  void reportAccepted(const Scan& scan, const io::DecodeStats& stats, int64_t stamp_ns) {
-    if (scan.points.empty())
-      report(InputIssue::kCloudEmpty, stamp_ns,
-             "cloud of " + std::to_string(scan.input_point_count) + " points has no finite one");
-    else if (stats.non_finite_points > 0)
-      report(InputIssue::kCloudNonFinite, stamp_ns,
-             std::to_string(stats.non_finite_points) + " of " +
-                 std::to_string(scan.input_point_count) +
-                 " points not finite or without a usable time (FILTERED)");
-  }
-
-  // Counts an input issue and logs it, rate-limited per kind. Each kind is reported from one
-  // thread only (cloud kinds: decoder, IMU kinds: the IMU callback), so its log needs no lock.
-  void report(InputIssue issue, int64_t stamp_ns, const std::string& what) {
-    const size_t k = static_cast<size_t>(issue);
-    ++issues[k];
-    if (const auto line =
-            issue_logs[k].report(stamp_ns, std::string(toString(issue)) + ": " + what);
-        line && config.log)
-      config.log(*line);
   }
 
   // --- estimate stage
@@ -450,9 +373,7 @@ struct Pipeline::Impl {
                  static_cast<uint32_t>(config.scan_queue)},
                 {"outputs", static_cast<uint32_t>(output_queue.size_approx()),
                  static_cast<uint32_t>(config.output_queue)}};
-    for (size_t k = 0; k < kInputIssueCount; ++k)
-      if (const uint64_t n = issues[k]; n > 0)
-        s.input_issues.push_back({toString(static_cast<InputIssue>(k)), n});
+    for (const auto& [kind, n] : issue_log.seen()) s.input_issues.push_back({kind, n});
     s.condition_rotation = last_condition_rotation;
     s.condition_position = last_condition_position;
     s.map_version = map_version;
@@ -466,53 +387,6 @@ struct Pipeline::Impl {
   }
 
   void pushRaw(RawCloud&& raw);  // the cloud callback's thread
-
-  // The IMU callback's checks: the issue found (reported), if any. Out-of-order and
-  // non-finite samples would corrupt the filter.
-  std::optional<InputIssue> checkImu(const io::ImuMessage& imu) {
-    const int64_t stamp = imu.header.stamp_ns;
-    const auto found = [&](InputIssue issue, const std::string& what) {
-      report(issue, stamp, std::string(refuses(issue) ? "IMU sample refused: " : "") + what);
-      return issue;
-    };
-    if (!finite(imu)) return found(InputIssue::kImuNonFinite, "a value is NaN or Inf");
-    const auto previous = [&] {  // built only for a problem: IMU comes at hundreds of Hz
-      return " the previous sample's " + std::to_string(imu_order.last()) + " ns";
-    };
-    switch (imu_order.check(stamp)) {
-      case StampOrder::Verdict::kRepeated:
-        return found(InputIssue::kImuStampRepeated, "stamp repeats" + previous());
-      case StampOrder::Verdict::kBackwards:
-        return found(InputIssue::kImuStampBackwards, "stamp is before" + previous());
-      case StampOrder::Verdict::kJump:
-        imu_order.holdJump(stamp);
-        return found(InputIssue::kImuStampJump,
-                     "stamp jumps " + std::to_string((stamp - imu_order.last()) * 1e-9) +
-                         " s past" + previous() +
-                         " (input.max_stamp_jump): held until the next sample confirms it");
-      case StampOrder::Verdict::kOk:
-        break;
-    }
-    const ImuSample sample = io::toImuSample(imu, config.accel_unit);
-    if (const std::optional<InputIssue> values = checkImuValues(sample, config.limits)) {
-      if (*values == InputIssue::kImuImplausible)
-        return found(*values,
-                     "beyond twice the full scale (input.imu_accel_range_g, "
-                     "input.imu_gyro_range_deg): not a measurement");
-      found(*values,
-            "an axis at the full scale (input.imu_accel_range_g, "
-            "input.imu_gyro_range_deg): clipped, accepted");
-    }
-    if (imu_order.started()) {
-      const double gap = (stamp - imu_order.last()) * 1e-9;
-      if (gap > config.lio.health.max_imu_gap)
-        return found(InputIssue::kImuGap, "no IMU sample for " + std::to_string(gap) +
-                                              " s (health.max_imu_gap " +
-                                              std::to_string(config.lio.health.max_imu_gap) +
-                                              "): accepted, the scans it spans are degraded");
-    }
-    return std::nullopt;
-  }
 
   void stop() {
     if (stopped) return;
@@ -546,14 +420,14 @@ struct Pipeline::Impl {
   std::atomic<uint64_t> scans_published{0};
   // The estimator's maps, bytes, as last sampled (sampleMemory, estimator thread).
   std::atomic<uint64_t> memory_long_term{0}, memory_window{0}, memory_static{0};
-  SteadyTime last_memory_sample = Clock::now();   // estimator thread only
-  uint64_t next_index = 0;                        // cloud callback only
-  StampOrder imu_order;                           // IMU callback only
-  StampOrder cloud_order;                         // decoder thread only
+  SteadyTime last_memory_sample = Clock::now();  // estimator thread only
+  uint64_t next_index = 0;                       // cloud callback only
+  // The cloud kinds are reported by the decoder thread, the IMU kinds by the IMU callback.
+  run::InputIssueLog issue_log;
+  run::ImuChecks imu_checks;                      // IMU callback only
+  run::CloudChecks cloud_checks;                  // decoder thread only
   std::atomic<int64_t> newest_imu_ns{INT64_MIN};  // written by the IMU callback, read by the
                                                   // cloud callback
-  std::array<std::atomic<uint64_t>, kInputIssueCount> issues{};
-  std::array<run::RateLimitedLog, kInputIssueCount> issue_logs;  // one thread per kind (report)
 
   // Publish thread only.
   SteadyTime started = Clock::now(), last_status = Clock::now();
@@ -579,13 +453,10 @@ void Pipeline::pushImu(io::ImuMessage&& imu) {
   Impl& p = *impl_;
   if (!p.accepting) return;
   ++p.imu_received;
-  if (const std::optional<InputIssue> issue = p.checkImu(imu)) {
-    if (refuses(*issue)) {
-      ++p.imu_rejected;
-      return;
-    }
+  if (!p.imu_checks.admit(imu)) {
+    ++p.imu_rejected;
+    return;
   }
-  p.imu_order.accept(imu.header.stamp_ns);
   p.newest_imu_ns = imu.header.stamp_ns;
   if (!p.imu_queue.try_enqueue(std::move(imu))) {
     ++p.imu_overflows;

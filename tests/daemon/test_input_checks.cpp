@@ -7,15 +7,15 @@
 #include <limits>
 #include <mutex>
 
-#include "../../daemon/src/input_checks.hpp"
 #include "../run/run_test_data.hpp"
 #include "stlio/daemon/pipeline.hpp"
 #include "stlio/io/bag.hpp"
+#include "stlio/run/input_checks.hpp"
 #include "stlio/run/run_config.hpp"
 
 using namespace stlio;
-using daemon::InputIssue;
-using daemon::StampOrder;
+using run::InputIssue;
+using run::StampOrder;
 
 namespace {
 
@@ -132,16 +132,16 @@ TEST_CASE("IMU values against the full scale: saturated is reported, beyond twic
   run::InputLimits limits;  // 16 g, 2000 deg/s
   ImuSample s;
   s.linear_acceleration = {0, 0, 9.81};
-  CHECK_FALSE(daemon::checkImuValues(s, limits).has_value());
+  CHECK_FALSE(run::checkImuValues(s, limits).has_value());
   s.linear_acceleration.x() = -16 * 9.80665;
-  CHECK(daemon::checkImuValues(s, limits) == InputIssue::kImuSaturated);
+  CHECK(run::checkImuValues(s, limits) == InputIssue::kImuSaturated);
   s.linear_acceleration.x() = 1e300;
-  CHECK(daemon::checkImuValues(s, limits) == InputIssue::kImuImplausible);
+  CHECK(run::checkImuValues(s, limits) == InputIssue::kImuImplausible);
   s.linear_acceleration.x() = 0;
   s.angular_velocity.z() = limits.imu_gyro_range;
-  CHECK(daemon::checkImuValues(s, limits) == InputIssue::kImuSaturated);
-  CHECK(daemon::refuses(InputIssue::kImuImplausible));
-  CHECK_FALSE(daemon::refuses(InputIssue::kImuSaturated));
+  CHECK(run::checkImuValues(s, limits) == InputIssue::kImuSaturated);
+  CHECK(run::refuses(InputIssue::kImuImplausible));
+  CHECK_FALSE(run::refuses(InputIssue::kImuSaturated));
 }
 
 TEST_CASE("bad clouds are refused or reported by kind, counted on status and logged") {

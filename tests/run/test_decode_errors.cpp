@@ -1,10 +1,12 @@
 // A cloud that cannot be decoded is reported with its stamp, counted, and still appears in
 // outputs.bag with all its points FILTERED; a bag without one decodable cloud fails the run but
-// still writes the folder with the reason in summary.json.
+// still writes the folder with the reason in summary.json. The rest of stliod's input checks run
+// in stlio-run too: the bad samples they refuse change nothing else.
 #include <algorithm>
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -71,7 +73,7 @@ TEST_CASE("an undecodable cloud is reported, counted and written all FILTERED") 
   const auto labels = readLabelClouds((dir / "out" / "outputs.bag").string());
   REQUIRE(labels.size() == 30);
   const int64_t stamp = inputs[25].stamp_ns;
-  CHECK_THAT(log.str(), Catch::Contains("cannot decode") &&
+  CHECK_THAT(log.str(), Catch::Contains("cloud_malformed: cloud refused") &&
                             Catch::Contains(run::formatStamp(stamp)) && Catch::Contains("time"));
   CHECK(labels[25].header.stamp_ns == stamp);
   const io::CloudLayout layout(labels[25]);
@@ -96,6 +98,8 @@ TEST_CASE("an undecodable cloud is reported, counted and written all FILTERED") 
   for (const std::string& row : timing) CHECK(fields(row) == fields(timing[0]));
   const auto json = nlohmann::json::parse(slurp((dir / "out" / "summary.json").string()));
   CHECK(json["scans"]["decode_errors"] == 1);
+  CHECK(json["scans"]["rejected"] == 1);
+  CHECK(json["input_issues"]["cloud_malformed"] == 1);
 }
 
 TEST_CASE("no decodable cloud: the run fails with the reason, the folder is still written") {
@@ -109,7 +113,8 @@ TEST_CASE("no decodable cloud: the run fails with the reason, the folder is stil
   CHECK_THAT(s.error, Catch::Contains("none of the 15 point clouds could be decoded"));
   // Rate limited: 5 reports in full, the rest held back (recording time < 10 s).
   size_t reports = 0;
-  for (size_t at = 0; (at = log.str().find("cannot decode", at)) != std::string::npos; ++at)
+  for (size_t at = 0;
+       (at = log.str().find("cloud_malformed: cloud refused", at)) != std::string::npos; ++at)
     ++reports;
   CHECK(reports == 5);
   CHECK_THAT(log.str(), Catch::Contains("10 more held back"));
@@ -117,4 +122,66 @@ TEST_CASE("no decodable cloud: the run fails with the reason, the folder is stil
   CHECK(json["status"] == "error");
   CHECK(json["labels"]["FILTERED"] > 0);
   CHECK(readLabelClouds((dir / "out" / "outputs.bag").string()).size() == 15);
+}
+
+TEST_CASE("stlio-run refuses what stliod refuses: repeated clouds, NaN and backward IMU samples") {
+  const fs::path dir = fs::path(STLIO_TEST_DATA_DIR) / "run_input_checks";
+  const std::string good = simulate(dir.string(), "vlp16", 3.0);
+  const std::string bad = (dir / "bad.bag").string();
+  {
+    io::BagWriter writer(bad);
+    size_t clouds = 0, imu = 0;
+    io::ImuMessage last_imu;
+    io::BagHandlers h;
+    h.imu = [&](const std::string& t, int64_t ns, const io::ImuMessage& m) {
+      writer.write(t, ns, m);
+      if (++imu == 300) {  // then a NaN sample, and the previous sample again
+        io::ImuMessage nan = m;
+        nan.header.stamp_ns += 1'000'000;
+        nan.angular_velocity.x() = std::numeric_limits<double>::quiet_NaN();
+        writer.write(t, ns, nan);
+        writer.write(t, ns, last_imu);
+      }
+      last_imu = m;
+    };
+    h.cloud = [&](const std::string& t, int64_t ns, const io::PointCloud2Message& m) {
+      writer.write(t, ns, m);
+      if (++clouds == 12) writer.write(t, ns, m);  // the same cloud twice
+    };
+    io::BagReader(good).read({}, h);
+    writer.close();
+  }
+  std::ostringstream log;
+  const run::RunSummary clean = runInto(good, dir / "clean", nullptr);
+  const run::RunSummary s = runInto(bad, dir / "out", &log);
+  REQUIRE(clean.error.empty());
+  REQUIRE(s.error.empty());
+  CHECK(s.scans_in == clean.scans_in + 1);
+  CHECK(s.scans_rejected == 1);
+  CHECK(s.imu_rejected == 2);
+  CHECK(clean.scans_rejected == 0);
+  CHECK(clean.imu_rejected == 0);
+  CHECK(clean.input_issues.empty());
+  using Kinds = std::vector<std::pair<std::string, uint64_t>>;
+  CHECK(s.input_issues ==
+        Kinds{{"cloud_stamp_repeated", 1}, {"imu_non_finite", 1}, {"imu_stamp_backwards", 1}});
+  CHECK_THAT(log.str(), Catch::Contains("cloud_stamp_repeated: cloud refused") &&
+                            Catch::Contains("imu_non_finite: IMU sample refused"));
+  // The estimator never saw the bad samples: the same trajectory, byte for byte.
+  CHECK(slurp((dir / "out" / "trajectory.tum").string()) ==
+        slurp((dir / "clean" / "trajectory.tum").string()));
+  // The repeated cloud is in outputs.bag, all FILTERED, right after the original.
+  const auto labels = readLabelClouds((dir / "out" / "outputs.bag").string());
+  REQUIRE(labels.size() == s.scans_in);
+  CHECK(labels[12].header.stamp_ns == labels[11].header.stamp_ns);
+  const io::CloudLayout layout(labels[12]);
+  const io::FieldAccess label = *layout.field("label");
+  size_t not_filtered = 0;
+  for (size_t i = 0; i < layout.pointCount(); ++i)
+    not_filtered += label.asInt64(layout.point(i)) != kFiltered;
+  CHECK(not_filtered == 0);
+  const auto json = nlohmann::json::parse(slurp((dir / "out" / "summary.json").string()));
+  CHECK(json["scans"]["rejected"] == 1);
+  CHECK(json["imu"]["rejected"] == 2);
+  CHECK(json["input_issues"]["imu_stamp_backwards"] == 1);
 }

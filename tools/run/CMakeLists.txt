@@ -16,6 +16,7 @@ add_library(stlio_run STATIC
   src/run_summary.cpp
   src/progress_bar.cpp
   src/error_log.cpp
+  src/input_checks.cpp
   src/accel_unit_watch.cpp
   src/scan_outputs.cpp
   src/runner.cpp

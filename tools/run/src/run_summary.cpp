@@ -66,9 +66,14 @@ std::string summaryJson(const RunSummary& s) {
                 {"with_pose", s.scans_with_pose},
                 {"without_pose", s.scans_without_pose},
                 {"decode_errors", s.decode_errors},
+                {"rejected", s.scans_rejected},
                 {"label_count_mismatches", s.label_count_mismatches}};
   j["imu"] = {{"samples", s.imu_samples},
+              {"rejected", s.imu_rejected},
               {"accel_unit_check", accelJson(s.accel_check, s.config.input.accel_unit)}};
+  json issues = json::object();
+  for (const auto& [kind, n] : s.input_issues) issues[kind] = n;
+  j["input_issues"] = issues;
   j["final_state"] = toString(s.final_state);
   j["scans_by_state"] = {{"initialising", s.state_counts[0]},
                          {"tracking", s.state_counts[1]},

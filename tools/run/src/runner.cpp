@@ -11,6 +11,7 @@
 #include "stlio/run/accel_unit_watch.hpp"
 #include "stlio/run/benchmark_frames.hpp"
 #include "stlio/run/error_log.hpp"
+#include "stlio/run/input_checks.hpp"
 #include "stlio/run/label_cloud.hpp"
 #include "stlio/run/output_folder.hpp"
 #include "stlio/run/progress_bar.hpp"
@@ -31,17 +32,23 @@ class Session {
         processor_(summary.config.lio, source, std::move(poses)),
         outputs_(folder, summary.config.output, summary),
         accel_(summary.config.input.accel_unit, summary.config.lio.init.window),
-        progress_(options.progress ? stderr : nullptr, messages) {}
+        progress_(options.progress ? stderr : nullptr, messages),
+        issue_log_([this](const std::string& line) { print("warning: " + line); }),
+        imu_checks_(summary.config.input.limits, summary.config.lio.health.max_imu_gap,
+                    summary.config.input.accel_unit, issue_log_),
+        cloud_checks_(summary.config.input.limits, issue_log_) {}
 
   io::BagHandlers handlers() {
     io::BagHandlers h;
     h.imu = [this](const std::string&, int64_t, const io::ImuMessage& m) { onImu(m); };
     h.cloud = [this](const std::string&, int64_t, const io::PointCloud2Message& m) {
-      onScan(m.header.stamp_ns, labelCloudFrom(m),
-             [&] { return io::decodePointCloud2(m, summary_.config.input.decode); });
+      onScan(m.header.stamp_ns, inputPointCount(m), labelCloudFrom(m), [&](io::DecodeStats& st) {
+        return io::decodePointCloud2(m, summary_.config.input.decode, &st);
+      });
     };
     h.livox = [this](const std::string&, int64_t, const io::LivoxCustomMessage& m) {
-      onScan(m.header.stamp_ns, labelCloudFrom(m), [&] { return io::decodeLivoxCustom(m); });
+      onScan(m.header.stamp_ns, inputPointCount(m), labelCloudFrom(m),
+             [&](io::DecodeStats& st) { return io::decodeLivoxCustom(m, &st); });
     };
     return h;
   }
@@ -58,7 +65,8 @@ class Session {
     outputs_.writeStaticMap(processor_.staticMap());
     summary_.memory = processor_.memory();
     if (auto check = accel_.finish()) onAccelCheck(*check);
-    if (auto line = decode_log_.finish()) warn("point cloud decode errors: " + *line);
+    for (const std::string& line : issue_log_.finish()) warn("input issues: " + line);
+    summary_.input_issues = issue_log_.seen();
     for (const std::string& p : outputs_.problems()) warn(p);
   }
 
@@ -87,6 +95,11 @@ class Session {
 
   void onImu(const io::ImuMessage& m) {
     ++summary_.imu_samples;
+    if (!imu_checks_.admit(m)) {  // the daemon's checks (input_checks.hpp): same outputs
+      ++summary_.imu_rejected;
+      drain();
+      return;
+    }
     if (auto check = accel_.add(io::toImuSample(m, AccelUnit::kMetersPerSecondSquared)))
       onAccelCheck(*check);
     processor_.addImu(io::toImuSample(m, summary_.config.input.accel_unit));
@@ -94,17 +107,26 @@ class Session {
   }
 
   template <class Decode>
-  void onScan(int64_t stamp_ns, io::PointCloud2Message label_cloud, const Decode& decode) {
+  void onScan(int64_t stamp_ns, uint64_t points, io::PointCloud2Message label_cloud,
+              const Decode& decode) {
     ++summary_.scans_in;
-    try {
-      Scan scan = decode();
-      outputs_.addInput(std::move(label_cloud), true);
-      processor_.addScan(std::move(scan));
-    } catch (const io::DecodeError& e) {
-      ++summary_.decode_errors;
+    std::optional<Refusal> refused =
+        cloud_checks_.beforeDecode(stamp_ns, points, imu_checks_.newest());
+    if (!refused) {
+      try {
+        io::DecodeStats stats;
+        Scan scan = decode(stats);
+        cloud_checks_.decoded(stamp_ns, scan, stats);
+        outputs_.addInput(std::move(label_cloud), true);
+        processor_.addScan(std::move(scan));
+      } catch (const io::DecodeError& e) {
+        ++summary_.decode_errors;
+        refused = cloud_checks_.malformed(stamp_ns, e.what());
+      }
+    }
+    if (refused) {
+      ++summary_.scans_rejected;
       outputs_.addInput(std::move(label_cloud), false);
-      if (auto line = decode_log_.report(stamp_ns, e.what()))
-        print("warning: cannot decode the point cloud at " + *line);
     }
     drain();
   }
@@ -142,7 +164,9 @@ class Session {
   ScanOutputs outputs_;
   AccelUnitWatch accel_;
   ProgressBar progress_;
-  RateLimitedLog decode_log_;
+  InputIssueLog issue_log_;  // before the checks, which report to it
+  ImuChecks imu_checks_;
+  CloudChecks cloud_checks_;
   uint64_t messages_done_ = 0;
   bool initialised_ = false;
 };

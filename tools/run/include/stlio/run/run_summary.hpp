@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "stlio/core/lio.hpp"
@@ -42,7 +43,11 @@ struct RunSummary {
   uint64_t scans_processed = 0;  // results from the estimator
   uint64_t scans_with_pose = 0;
   uint64_t scans_without_pose = 0;
-  uint64_t decode_errors = 0;           // clouds that could not be decoded (all points FILTERED)
+  uint64_t decode_errors = 0;   // clouds that could not be decoded (all points FILTERED)
+  uint64_t scans_rejected = 0;  // clouds the input checks refused, decode errors included
+  uint64_t imu_rejected = 0;    // IMU samples the input checks refused
+  // The input checks' findings by kind (input_checks.hpp), the kinds seen, in enum order.
+  std::vector<std::pair<std::string, uint64_t>> input_issues;
   uint64_t label_count_mismatches = 0;  // results whose labels did not match the point count
   uint64_t imu_samples = 0;
   AccelUnitCheck accel_check;
