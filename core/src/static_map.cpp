@@ -75,10 +75,14 @@ MapSnapshot snapshotOf(const ForEach& each, uint64_t version, double resolution,
 struct StaticMap::Impl {
   tsl::robin_map<RegionKey, uint32_t, RegionKeyHash> index;
   std::vector<Region> slots;
+  // Per slot: points offered for a free cell but crowded out since the region last kept one; at
+  // full_after (at most 255) the region is full. Apart from Region, which the replica shares.
+  std::vector<uint8_t> crowded_in_row;
   std::vector<uint32_t> free_slots;
   uint64_t version = 0;
   size_t points = 0;
-  size_t refused = 0, crowded_out = 0;
+  size_t refused = 0, crowded_out = 0, full_out = 0;
+  uint32_t full_after = 0;
   int cells_per_edge = 4;
   double inverse_resolution = 20.0, inverse_region = 5.0;
   double spacing = 0.05;
@@ -160,6 +164,10 @@ StaticMap::StaticMap(const StaticMapConfig& config)
   impl_->window =
       std::max(1, static_cast<int>(std::ceil(config.min_spacing / config.resolution - 1e-9)));
   impl_->spacing2 = static_cast<float>(config.min_spacing * config.min_spacing);
+  impl_->full_after = config.min_spacing > 0 ? config.full_after : 0;
+  if (config.full_after > 255)
+    throw std::invalid_argument("StaticMap: full_after must be at most 255, got " +
+                                std::to_string(config.full_after));
 }
 
 StaticMap::~StaticMap() = default;
@@ -181,6 +189,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
     Region& gone = m.slots[it->second];
     m.points -= gone.points.size();
     gone = Region{};
+    m.crowded_in_row[it->second] = 0;
     m.free_slots.push_back(it->second);
     m.index.erase(it);
     delta.removed.push_back(*k);
@@ -204,9 +213,17 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
       g[a] = int64_t{key[a]} * n + c;
     }
     const uint64_t cell = uint64_t{1} << bit;
-    if (slot != Impl::kAbsent && (m.slots[slot].cells & cell)) continue;
+    if (slot != Impl::kAbsent) {
+      if (m.slots[slot].cells & cell) continue;
+      if (m.full_after > 0 && m.crowded_in_row[slot] >= m.full_after) {
+        ++m.full_out;
+        continue;
+      }
+    }
     if (m.crowded(f, g, recent)) {
       ++m.crowded_out;
+      if (slot != Impl::kAbsent && m.full_after > 0 && ++m.crowded_in_row[slot] == m.full_after)
+        m.slots[slot].points.shrink_to_fit();  // full: it keeps what it holds
       continue;
     }
     if (m.points >= config_.max_points) {
@@ -217,6 +234,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
       if (m.free_slots.empty()) {
         slot = static_cast<uint32_t>(m.slots.size());
         m.slots.emplace_back();
+        m.crowded_in_row.push_back(0);
       } else {
         slot = m.free_slots.back();
         m.free_slots.pop_back();
@@ -225,6 +243,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
       recent.put(VoxelKey{k->x, k->y, k->z}, slot);
     }
     Region& region = m.slots[slot];
+    m.crowded_in_row[slot] = 0;
     region.cells |= cell;
     region.points.push_back(f);
     ++m.points;
@@ -244,12 +263,14 @@ uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points; }
 size_t StaticMap::refusedPoints() const { return impl_->refused; }
 size_t StaticMap::crowdedPoints() const { return impl_->crowded_out; }
+size_t StaticMap::fullRegionPoints() const { return impl_->full_out; }
 
 size_t StaticMap::memoryBytes() const {
   const Impl& m = *impl_;
   // A robin_map bucket: the value and its distance from the ideal bucket, padded.
   size_t bytes = m.index.bucket_count() * (sizeof(std::pair<RegionKey, uint32_t>) + 4);
-  bytes += m.slots.capacity() * sizeof(Region) + m.free_slots.capacity() * sizeof(uint32_t);
+  bytes += m.slots.capacity() * sizeof(Region) + m.free_slots.capacity() * sizeof(uint32_t) +
+           m.crowded_in_row.capacity();
   for (const Region& r : m.slots) bytes += pointsBytes(r.points);
   return bytes;
 }

@@ -31,6 +31,12 @@ TreeParams treeParams(const VoxelMapConfig& c) {
   p.min_points = std::max(c.min_points_to_fit, 3);
   p.planarity_threshold = c.planarity_threshold;
   p.max_points = std::max(c.max_points_per_plane, 1);
+  if (c.confirm_scans < 1) {
+    throw std::invalid_argument("VoxelMap: confirm_scans must be at least 1, got " +
+                                std::to_string(c.confirm_scans));
+  }
+  p.confirm_scans = c.confirm_scans;
+  p.forget_after = c.forget_after;
   return p;
 }
 
@@ -78,8 +84,9 @@ void VoxelMap::Impl::touch(int32_t slot) {
   if (oldest < 0) oldest = slot;
 }
 
-void VoxelMap::Impl::evictOldest() {
-  const int32_t slot = oldest;
+void VoxelMap::Impl::evictOldest() { evict(oldest); }
+
+void VoxelMap::Impl::evict(int32_t slot) {
   unlink(slot);
   index.erase(keys[slot]);
   planes -= trees[slot].planes().size();
@@ -172,7 +179,37 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
   for (size_t k = m.order.size(); k-- > 0;) m.touch(m.batch[m.order[k]]);
   m.batch.clear();
 
+  m.forgetSome();
   while (m.index.size() > m.config.max_voxels) m.evictOldest();
+}
+
+// A few slots per insert, round robin: every voxel is looked at about once per forget_after
+// inserts, at a cost spread evenly over the scans.
+void VoxelMap::Impl::forgetSome() {
+  if (params.forget_after == 0 || trees.empty()) return;
+  const size_t visits = std::min(trees.size(), trees.size() / params.forget_after + 16);
+  for (size_t k = 0; k < visits; ++k) {
+    const auto slot = static_cast<int32_t>(sweep_cursor);
+    sweep_cursor = (sweep_cursor + 1) % trees.size();
+    VoxelTree& tree = trees[slot];
+    if (tree.empty()) continue;  // a freed slot
+    switch (tree.forgetUnconfirmed(epoch, params)) {
+      case voxel_map_detail::ForgetResult::kUnchanged:
+        break;
+      case voxel_map_detail::ForgetResult::kEmpty:
+        evict(slot);
+        break;
+      case voxel_map_detail::ForgetResult::kChanged: {
+        planes -= tree.planes().size();
+        tree.finishBatch(params);  // no refit is queued: refreshes the plane list
+        planes += tree.planes().size();
+        voxel_map_detail::RootEntry& entry = index.find(keys[slot]).value();
+        entry.planes = tree.planes().data();
+        entry.plane_count = static_cast<int32_t>(tree.planes().size());
+        break;
+      }
+    }
+  }
 }
 
 size_t VoxelMap::voxelCount() const { return impl_->index.size(); }

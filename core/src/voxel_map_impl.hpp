@@ -44,6 +44,8 @@ struct VoxelMap::Impl {
   void unlink(int32_t slot);
   void touch(int32_t slot);
   void evictOldest();
+  void evict(int32_t slot);  // drops a listed root voxel, its octree freed
+  void forgetSome();         // VoxelTree::forgetUnconfirmed on the next few slots
 
   VoxelMapConfig config;
   voxel_map_detail::TreeParams params;
@@ -57,7 +59,8 @@ struct VoxelMap::Impl {
   std::vector<int32_t> free_slots;
   int32_t newest = -1, oldest = -1;
   size_t planes = 0;
-  uint32_t epoch = 0;  // counts insert() calls
+  uint32_t epoch = 0;       // counts insert() calls
+  size_t sweep_cursor = 0;  // the next slot forgetSome() looks at
   // Scratch of insert(), kept to reuse its capacity.
   std::vector<int32_t> batch;        // slots touched by the batch, in first-touch order
   std::vector<int32_t> point_batch;  // per input point: its index in `batch`, -1 if skipped

@@ -1,6 +1,7 @@
 #include "voxel_map_tree.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -159,6 +160,13 @@ int32_t VoxelTree::makeChild(int32_t index, int octant) {
   for (int a = 0; a < 3; ++a) {
     child.center(a) = parent.center(a) + ((octant >> a) & 1 ? offset : -offset);
   }
+  if (!free_nodes_.empty()) {
+    const int32_t reused = free_nodes_.back();
+    free_nodes_.pop_back();
+    nodes_[index].children[octant] = reused;
+    nodes_[reused] = std::move(child);
+    return reused;
+  }
   const auto child_index = static_cast<int32_t>(nodes_.size());
   nodes_[index].children[octant] = child_index;
   // Grown a few nodes at a time, not doubled: a node is 1 KB, and doubling left a split voxel
@@ -231,9 +239,73 @@ bool VoxelTree::finishBatch(const TreeParams& params) {
   return true;
 }
 
+ForgetResult VoxelTree::forgetUnconfirmed(uint32_t epoch, const TreeParams& params) {
+  if (params.forget_after == 0 || nodes_.empty()) return ForgetResult::kUnchanged;
+  bool changed = false;
+  if (forgetBelow(0, epoch, params, changed)) return ForgetResult::kEmpty;
+  return changed ? ForgetResult::kChanged : ForgetResult::kUnchanged;
+}
+
+// Depth first (a reused slot may lie before its parent). True when the node at `index` holds
+// nothing worth keeping: the caller frees it.
+bool VoxelTree::forgetBelow(int32_t index, uint32_t epoch, const TreeParams& params,
+                            bool& changed) {
+  const auto stale = [&](uint32_t batch) { return epoch - batch > params.forget_after; };
+  {
+    const Node& node = nodes_[index];
+    if (node.state != NodeState::kSplit)
+      return !node.frozen && node.scans < params.confirm_scans && stale(node.last_batch);
+  }
+  bool empty = true;
+  for (int o = 0; o < 8; ++o) {
+    const int32_t child = nodes_[index].children[o];
+    if (child < 0) continue;
+    if (forgetBelow(child, epoch, params, changed)) {
+      if (nodes_[child].state == NodeState::kPlane) planes_stale_ = true;
+      freeNode(child);
+      nodes_[index].children[o] = -1;
+      changed = true;
+    } else {
+      empty = false;
+    }
+  }
+  Node& node = nodes_[index];  // no node is added here: the reference stays valid
+  if (!node.points.empty()) {
+    // The waiting points of octants without a node: each was a scan's only visit there.
+    const size_t before = node.points.size();
+    node.points.erase(std::remove_if(node.points.begin(), node.points.end(),
+                                     [&](const StoredPoint& p) { return stale(p.batch); }),
+                      node.points.end());
+    if (node.points.size() != before) {
+      changed = true;
+      std::array<int32_t, 8> waiting{};
+      for (const StoredPoint& p : node.points) ++waiting[octantOf(node, p.local)];
+      for (int o = 0; o < 8; ++o)
+        if (node.children[o] < 0) node.children[o] = -1 - waiting[o];
+    }
+    if (!node.points.empty()) empty = false;
+  }
+  if (!empty) return false;
+  // Nothing below: an empty node again (its moments were reset when it split).
+  node.state = NodeState::kAccumulating;
+  node.scans = 0;
+  node.fitted_points = 0;
+  node.moments = PlaneMoments();
+  releasePoints(node);
+  changed = true;
+  return true;
+}
+
+void VoxelTree::freeNode(int32_t index) {
+  Node& node = nodes_[index];
+  releasePoints(node);
+  node = Node();
+  free_nodes_.push_back(index);
+}
+
 size_t VoxelTree::memoryBytes() const {
   size_t bytes = nodes_.capacity() * sizeof(Node) + pending_.capacity() * sizeof(int32_t) +
-                 planes_.capacity() * sizeof(MatchPlane);
+                 planes_.capacity() * sizeof(MatchPlane) + free_nodes_.capacity() * sizeof(int32_t);
   for (const Node& n : nodes_) bytes += n.points.capacity() * sizeof(StoredPoint);
   return bytes;
 }

@@ -17,6 +17,14 @@ struct TreeParams {
   int min_points = 3;  // at least 3: fewer cannot define a plane
   double planarity_threshold = 0;
   int max_points = 1;
+  int confirm_scans = 3;      // a leaf with points from fewer scans is unconfirmed
+  uint32_t forget_after = 0;  // inserts without a point after which it is dropped; 0 = never
+};
+
+enum class ForgetResult {
+  kUnchanged,
+  kChanged,  // nodes or waiting points were dropped; finishBatch() refreshes the planes
+  kEmpty,    // nothing is left worth keeping: the caller drops the whole voxel
 };
 
 // A point as a node keeps it for a later split: relative to the root voxel's corner, in float
@@ -86,9 +94,16 @@ class VoxelTree {
   // storage may have moved).
   bool finishBatch(const TreeParams& params);
 
+  // Drops what only a passing object left: leaves (and an octant's waiting points) with points
+  // from fewer than confirm_scans scans and none for more than forget_after inserts; a split
+  // node left with nothing below it becomes an empty node, dropped in turn at the next call.
+  // `epoch` is the current insert. Frozen leaves are kept.
+  ForgetResult forgetUnconfirmed(uint32_t epoch, const TreeParams& params);
+  bool empty() const { return nodes_.empty(); }  // a default-constructed (freed) tree
+
   // Plane leaves in node order (deterministic), valid until the next add().
   const std::vector<MatchPlane>& planes() const { return planes_; }
-  size_t nodeCount() const { return nodes_.size(); }
+  size_t nodeCount() const { return nodes_.size() - free_nodes_.size(); }
   size_t memoryBytes() const;  // heap held by the tree (capacities, not sizes)
   // Asks the CPU to start loading the root node, which the next add() will need: a batch visits
   // thousands of trees once each, each a cache miss per line of its ~1 KB root node otherwise.
@@ -104,10 +119,13 @@ class VoxelTree {
   int32_t makeChild(int32_t index, int octant);
   void classify(int32_t index, const TreeParams& params);
   void split(int32_t index, const TreeParams& params);
+  bool forgetBelow(int32_t index, uint32_t epoch, const TreeParams& params, bool& changed);
+  void freeNode(int32_t index);
 
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // world position of the voxel's min corner
   double voxel_size_ = 1;
-  std::vector<Node> nodes_;  // nodes_[0] is the root voxel itself; children are appended
+  std::vector<Node> nodes_;          // nodes_[0] is the root voxel itself; children are appended
+  std::vector<int32_t> free_nodes_;  // slots of dropped nodes, reused last-freed first
   std::vector<int32_t> pending_;
   std::vector<MatchPlane> planes_;
   bool planes_stale_ = false;  // a node was (re)classified since planes_ was built

@@ -275,8 +275,10 @@ TEST_CASE("static map: a point in a free cell stays out when a kept point is wit
   CHECK(map.update({Vector3d(1.01, 1.01, 1.01)}, {}).added.size() == 1);
 
   // Every point kept out has a kept point within min_spacing, and kept points are at least that
-  // far apart: noisy samples of a plane, seen over and over.
-  StaticMap plane;
+  // far apart: noisy samples of a plane, seen over and over (regions never full).
+  StaticMapConfig never_full;
+  never_full.full_after = 0;
+  StaticMap plane(never_full);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.0, 2.0);
   std::normal_distribution<double> noise(0.0, 0.02);
@@ -308,6 +310,49 @@ TEST_CASE("static map: a point in a free cell stays out when a kept point is wit
   CHECK(plane.size() < 0.6 * cells.size());
 }
 
+TEST_CASE("static map: a region that keeps crowding points out is full and takes no more") {
+  // A noisy plane (2 cm) seen 300 times: never full, the map keeps gaining points in the noise
+  // band; with full regions it stops, and still covers what it was offered.
+  StaticMapConfig never_full;
+  never_full.full_after = 0;
+  StaticMap full, never(never_full);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  size_t full_at_100 = 0, never_at_100 = 0;
+  std::vector<Vector3d> late;  // offered after the map filled up
+  for (int scan = 0; scan < 300; ++scan) {
+    std::vector<Vector3d> pts;
+    for (int i = 0; i < 500; ++i) pts.push_back(Vector3d(u(rng), u(rng), 0.1 + noise(rng)));
+    full.update(pts, {});
+    never.update(pts, {});
+    if (scan == 99) {
+      full_at_100 = full.size();
+      never_at_100 = never.size();
+    }
+    if (scan >= 100) late.insert(late.end(), pts.begin(), pts.begin() + 5);
+  }
+  INFO("full " << full_at_100 << " -> " << full.size() << ", never full " << never_at_100 << " -> "
+               << never.size() << ", refused as full " << full.fullRegionPoints());
+  CHECK(full.fullRegionPoints() > 0);
+  CHECK(never.fullRegionPoints() == 0);
+  CHECK(full.size() - full_at_100 < 0.5 * (never.size() - never_at_100));
+  // Nearly every late point has a kept point within the cell diagonal.
+  const MapSnapshot s = full.snapshot();
+  size_t covered = 0;
+  for (const Vector3d& p : late) {
+    float nearest = 1e9f;
+    for (const Eigen::Vector3f& q : s.points)
+      nearest = std::min(nearest, (q - p.cast<float>()).norm());
+    covered += nearest < 0.05f * std::sqrt(3.0f);
+  }
+  CHECK(covered >= 0.99 * late.size());
+  // A DYNAMIC point clears a full region: it takes points again.
+  const Vector3d probe(0.5, 0.5, 0.1);
+  full.update({}, {probe});
+  CHECK(full.update({probe}, {}).added.size() == 1);
+}
+
 TEST_CASE("static map: min_spacing must lie in [0, removal_voxel]") {
   StaticMapConfig c;
   c.min_spacing = 0.2;
@@ -318,6 +363,9 @@ TEST_CASE("static map: min_spacing must lie in [0, removal_voxel]") {
   CHECK_THROWS_AS(StaticMap(c), std::invalid_argument);
   c.min_spacing = kNaN;
   CHECK_THROWS_AS(StaticMap(c), std::invalid_argument);
+  c.min_spacing = 0.05;
+  c.full_after = 256;
+  CHECK_THROWS_WITH(StaticMap(c), Catch::Contains("full_after must be at most 255, got 256"));
 }
 
 TEST_CASE("static map: the spacing search is well defined far from the origin") {

@@ -5,5 +5,6 @@ set(STLIO_VOXEL_MAP_TESTS
   test_voxel_map_fit.cpp
   test_voxel_map.cpp
   test_voxel_map_tree.cpp
+  test_voxel_map_forget.cpp
   test_voxel_map_bench.cpp
 )

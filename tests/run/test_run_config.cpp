@@ -58,7 +58,9 @@ std::set<std::string> allKeys() {
           "map.planarity_threshold",
           "map.max_points_per_plane",
           "map.max_voxels",
-          "map.sigma_gate"};
+          "map.sigma_gate",
+          "map.confirm_scans",
+          "map.forget_after"};
 }
 
 std::set<std::string> keyPaths(const YAML::Node& node, const std::string& prefix = "") {
@@ -148,7 +150,7 @@ TEST_CASE("config values reach LioConfig in its units") {
 input: {time_convention: offset_time, stamp_position: end, imu_accel_unit: g}
 extrinsic: {translation: [1, 2, 3], rpy_deg: [0, 0, 90]}
 lidar_noise: {bearing_sigma_deg: 0.1}
-map: {max_layer: 2, max_voxels: 5000}
+map: {max_layer: 2, max_voxels: 5000, confirm_scans: 4, forget_after: 0}
 )",
                                                "inline");
   CHECK(c.input.decode.time == io::TimeConvention::kOffsetTime);
@@ -161,6 +163,8 @@ map: {max_layer: 2, max_voxels: 5000}
   CHECK(c.lio.bearing_sigma == Approx(0.1 * kPi / 180));
   CHECK(c.lio.map.max_layer == 2);
   CHECK(c.lio.map.max_voxels == 5000);
+  CHECK(c.lio.map.confirm_scans == 4);
+  CHECK(c.lio.map.forget_after == 0);
 
   const run::RunConfig q = run::parseRunConfig(
       "extrinsic: {quaternion: [0, 0, 0.7071067811865476, 0.7071067811865476]}", "inline");
@@ -221,6 +225,8 @@ TEST_CASE("bad values are errors naming the key") {
   CHECK_THAT(errorOf("registration: {max_iterations: 2.5}"),
              Catch::Contains("registration.max_iterations"));
   CHECK_THAT(errorOf("map: {max_voxels: -3}"), Catch::Contains("map.max_voxels"));
+  CHECK_THAT(errorOf("map: {confirm_scans: 0}"), Catch::Contains("map.confirm_scans"));
+  CHECK_THAT(errorOf("map: {forget_after: -1}"), Catch::Contains("map.forget_after"));
   CHECK_THAT(errorOf("input: {time_convention: stamp}"),
              Catch::Contains("input.time_convention") && Catch::Contains("stamp"));
   CHECK_THAT(errorOf("input: {stamp_position: middle}"), Catch::Contains("input.stamp_position"));
@@ -272,7 +278,7 @@ TEST_CASE("consistency: and static_map: keys reach the config, bad values are er
   const run::RunConfig c = run::parseRunConfig(
       "consistency: {enabled: false, eps: 0.8, min_neighbours: 4, max_box_volume: 50,\n"
       "              grow_distance: 0.5, voxel_size: 0.3, lifetime_seconds: 3, min_scans: 4}\n"
-      "static_map: {resolution: 0.02, removal_voxel: 0.08, max_points: 1000}",
+      "static_map: {resolution: 0.02, removal_voxel: 0.08, max_points: 1000, full_after: 8}",
       "test");
   const SpatialConsistencyConfig& k = c.lio.mapping.consistency;
   CHECK_FALSE(k.enabled);
@@ -286,6 +292,7 @@ TEST_CASE("consistency: and static_map: keys reach the config, bad values are er
   CHECK(c.lio.mapping.map.resolution == 0.02);
   CHECK(c.lio.mapping.map.removal_voxel == 0.08);
   CHECK(c.lio.mapping.map.max_points == 1000);
+  CHECK(c.lio.mapping.map.full_after == 8);
   CHECK(run::parseRunConfig("consistency: {grow_distance: auto}", "test")
             .lio.mapping.consistency.grow_distance < 0);
   CHECK(run::parseRunConfig("", "test").lio.mapping.consistency.grow_distance < 0);  // auto
@@ -317,6 +324,7 @@ TEST_CASE("consistency: and static_map: keys reach the config, bad values are er
   CHECK_THAT(errorOf("static_map: {removal_voxel: 0.17}"),
              Catch::Contains("static_map.removal_voxel"));
   CHECK_THAT(errorOf("static_map: {max_points: 0}"), Catch::Contains("static_map.max_points"));
+  CHECK_THAT(errorOf("static_map: {full_after: -2}"), Catch::Contains("static_map.full_after"));
   CHECK_THAT(errorOf("preprocess: {downsample_voxel: 0.5}\nconsistency: {eps: 0.3}"),
              Catch::Contains("consistency.eps") && Catch::Contains("downsample_voxel"));
 }

@@ -55,7 +55,9 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
               {"planarity_threshold", l.map.planarity_threshold},
               {"max_points_per_plane", l.map.max_points_per_plane},
               {"max_voxels", l.map.max_voxels},
-              {"sigma_gate", l.map.sigma_gate}};
+              {"sigma_gate", l.map.sigma_gate},
+              {"confirm_scans", l.map.confirm_scans},
+              {"forget_after", l.map.forget_after}};
   const DynamicConfig& d = l.dynamic;
   const StabilityConfig& s = d.stability;
   j["dynamic"] = {{"mode", toString(d.mode)},
@@ -109,6 +111,7 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
   j["static_map"] = {{"resolution", sm.resolution},
                      {"removal_voxel", sm.removal_voxel},
                      {"min_spacing", sm.min_spacing},
+                     {"full_after", sm.full_after},
                      {"max_points", sm.max_points}};
   return j;
 }

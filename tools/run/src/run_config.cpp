@@ -134,6 +134,9 @@ void readMap(StrictMap m, VoxelMapConfig& c) {
       m.integer("max_points_per_plane", c.max_points_per_plane, c.min_points_to_fit, 100000000);
   c.max_voxels = count(m, "max_voxels", c.max_voxels);
   c.sigma_gate = m.positive("sigma_gate", c.sigma_gate);
+  c.confirm_scans = m.integer("confirm_scans", c.confirm_scans, 1, 1000);
+  c.forget_after = static_cast<uint32_t>(
+      m.integer("forget_after", static_cast<int>(c.forget_after), 0, 1000000));
   m.finish();
 }
 
@@ -284,6 +287,8 @@ void readStaticMap(StrictMap m, StaticMapConfig& c) {
   if (!(c.min_spacing >= 0) || c.min_spacing > c.removal_voxel)
     throw ConfigError(m.where("min_spacing") + ": must be at most removal_voxel (got " +
                       std::to_string(c.min_spacing) + ")");
+  c.full_after =
+      static_cast<uint32_t>(m.integer("full_after", static_cast<int>(c.full_after), 0, 255));
   c.max_points = count(m, "max_points", c.max_points);
   m.finish();
 }

@@ -94,6 +94,7 @@ std::string summaryJson(const RunSummary& s) {
                      {"removed_regions", m.removed_regions},
                      {"refused_points", m.refused_points},
                      {"crowded_points", m.crowded_points},
+                     {"full_region_points", m.full_region_points},
                      {"replica_identical", m.replica_identical}};
   j["memory_bytes"] = {{"long_term_map", s.memory.long_term_map},
                        {"temporal_window", s.memory.temporal_window},

@@ -111,6 +111,7 @@ void ScanOutputs::startReplicaFrom(const MapSnapshot& snapshot) {
 void ScanOutputs::writeStaticMap(const StaticMap& map) {
   writeStaticMap(map.snapshot(), map.refusedPoints());
   summary_.static_map.crowded_points = map.crowdedPoints();
+  summary_.static_map.full_region_points = map.fullRegionPoints();
 }
 
 void writeMapPcd(const std::string& path, const MapSnapshot& map) {

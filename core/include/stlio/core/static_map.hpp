@@ -27,6 +27,13 @@ struct StaticMapConfig {
   // offered and not kept has a kept point within max(spacing, cell diagonal). 0: the cells
   // alone. At most removal_voxel (the search stays within a few regions).
   double min_spacing = 0.05;
+  // A region is full once this many points in a row, offered for one of its free cells, were
+  // crowded out by min_spacing: it then takes no more points (until a DYNAMIC point clears it).
+  // Keeping any point with no kept one within the spacing fills a surface ever more slowly,
+  // like random sequential adsorption: a place seen for half an hour kept gaining points in its
+  // noise band (600 s of a static street: +12 % from 300 to 600 s). 0: never full; at most 255;
+  // unused without min_spacing.
+  uint32_t full_after = 32;
 };
 
 struct RegionKey {
@@ -53,7 +60,7 @@ struct MapSnapshot {
 class StaticMap {
  public:
   // Throws std::invalid_argument unless resolution > 0, removal_voxel / resolution is 1, 2, 3
-  // or 4, and 0 <= min_spacing <= removal_voxel.
+  // or 4, 0 <= min_spacing <= removal_voxel, and full_after <= 255.
   explicit StaticMap(const StaticMapConfig& config = {});
   ~StaticMap();
   StaticMap(StaticMap&&) noexcept;
@@ -67,9 +74,10 @@ class StaticMap {
   MapSnapshot snapshot() const;
   uint64_t version() const;
   size_t size() const;
-  size_t refusedPoints() const;  // at the cap, ever
-  size_t crowdedPoints() const;  // kept out by min_spacing (their cell was free), ever
-  size_t memoryBytes() const;    // heap held (an estimate from capacities), O(regions)
+  size_t refusedPoints() const;     // at the cap, ever
+  size_t crowdedPoints() const;     // kept out by min_spacing (their cell was free), ever
+  size_t fullRegionPoints() const;  // offered to a full region's free cells (full_after), ever
+  size_t memoryBytes() const;       // heap held (an estimate from capacities), O(regions)
   const StaticMapConfig& config() const { return config_; }
 
  private:

@@ -21,6 +21,12 @@ struct VoxelMapConfig {
   // routed to a voxel updates it). About 4-5 KB per voxel in a street scene.
   size_t max_voxels = 50000;
   double sigma_gate = 3.0;  // match gate: |distance| < sigma_gate * residual sigma
+  // Forgetting what passing objects leave (walkers' legs beside a floor, a car's flank): a leaf
+  // whose points came from fewer than confirm_scans scans, and that has had no point for
+  // forget_after insert() calls (scans), is dropped, and so is a voxel left with nothing.
+  // Surfaces the sensor keeps seeing are confirmed within a few scans; 0 = never forget.
+  int confirm_scans = 3;
+  uint32_t forget_after = 100;
 };
 
 struct PointWithCov {

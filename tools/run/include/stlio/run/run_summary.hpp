@@ -21,15 +21,16 @@ struct StageSamples {  // per processed scan, ms
 
 // The static map at the end of the run, and whether the deltas alone rebuilt it exactly.
 struct StaticMapSummary {
-  bool written = false;            // static_map.pcd
-  uint64_t points = 0;             // in the saved map
-  uint64_t version = 0;            // of the saved map (one per scan with a pose)
-  uint64_t deltas = 0;             // deltas applied to the replica
-  uint64_t added_points = 0;       // over all deltas
-  uint64_t removed_regions = 0;    // over all deltas
-  uint64_t refused_points = 0;     // at the map's cap
-  uint64_t crowded_points = 0;     // kept out by static_map.min_spacing (their cell was free)
-  bool replica_identical = false;  // the map rebuilt from the deltas equals the saved one
+  bool written = false;             // static_map.pcd
+  uint64_t points = 0;              // in the saved map
+  uint64_t version = 0;             // of the saved map (one per scan with a pose)
+  uint64_t deltas = 0;              // deltas applied to the replica
+  uint64_t added_points = 0;        // over all deltas
+  uint64_t removed_regions = 0;     // over all deltas
+  uint64_t refused_points = 0;      // at the map's cap
+  uint64_t crowded_points = 0;      // kept out by static_map.min_spacing (their cell was free)
+  uint64_t full_region_points = 0;  // offered to a full region's free cells (full_after)
+  bool replica_identical = false;   // the map rebuilt from the deltas equals the saved one
 };
 
 struct RunSummary {
