@@ -33,7 +33,7 @@ struct StaticMapConfig {
   // like random sequential adsorption: a place seen for half an hour kept gaining points in its
   // noise band (600 s of a static street: +12 % from 300 to 600 s). 0: never full; at most 255;
   // unused without min_spacing.
-  uint32_t full_after = 32;
+  uint32_t full_after = 64;
 };
 
 struct RegionKey {
