@@ -153,15 +153,7 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
       const PointWithCov& p = points[m.order[k]];
       tree.add(p.point, p.cov, m.params, m.epoch);
     }
-    m.planes -= tree.planes().size();
-    const bool rebuilt = tree.finishBatch(m.params);
-    m.planes += tree.planes().size();
-    if (rebuilt) {
-      voxel_map_detail::RootEntry& entry =
-          m.index.find(m.keys[slot]).value();  // no insertion since step 1
-      entry.planes = tree.planes().data();
-      entry.plane_count = static_cast<int32_t>(tree.planes().size());
-    }
+    m.finishTree(slot);
   }
 
   // 4. Recency: every point counts as an update of its root, even one a frozen node ignores (a
@@ -183,6 +175,17 @@ void VoxelMap::insert(const std::vector<PointWithCov>& points) {
   while (m.index.size() > m.config.max_voxels) m.evictOldest();
 }
 
+void VoxelMap::Impl::finishTree(int32_t slot) {
+  VoxelTree& tree = trees[slot];
+  planes -= tree.planes().size();
+  const bool rebuilt = tree.finishBatch(params);
+  planes += tree.planes().size();
+  if (!rebuilt) return;
+  voxel_map_detail::RootEntry& entry = index.find(keys[slot]).value();
+  entry.planes = tree.planes().data();
+  entry.plane_count = static_cast<int32_t>(tree.planes().size());
+}
+
 // A few slots per insert, round robin: every voxel is looked at about once per forget_after
 // inserts, at a cost spread evenly over the scans.
 void VoxelMap::Impl::forgetSome() {
@@ -199,15 +202,9 @@ void VoxelMap::Impl::forgetSome() {
       case voxel_map_detail::ForgetResult::kEmpty:
         evict(slot);
         break;
-      case voxel_map_detail::ForgetResult::kChanged: {
-        planes -= tree.planes().size();
-        tree.finishBatch(params);  // no refit is queued: refreshes the plane list
-        planes += tree.planes().size();
-        voxel_map_detail::RootEntry& entry = index.find(keys[slot]).value();
-        entry.planes = tree.planes().data();
-        entry.plane_count = static_cast<int32_t>(tree.planes().size());
+      case voxel_map_detail::ForgetResult::kChanged:
+        finishTree(slot);  // no refit is queued: refreshes the plane list
         break;
-      }
     }
   }
 }

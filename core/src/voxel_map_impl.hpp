@@ -46,6 +46,9 @@ struct VoxelMap::Impl {
   void evictOldest();
   void evict(int32_t slot);  // drops a listed root voxel, its octree freed
   void forgetSome();         // VoxelTree::forgetUnconfirmed on the next few slots
+  // The slot's queued refits (VoxelTree::finishBatch), then its plane list's share of `planes`
+  // and its index entry's view of the list, when the list was rebuilt.
+  void finishTree(int32_t slot);
 
   VoxelMapConfig config;
   voxel_map_detail::TreeParams params;

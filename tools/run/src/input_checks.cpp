@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "stlio/io/imu_convert.hpp"
+#include "stlio/run/odometry_output.hpp"  // secondsToNs
 
 namespace stlio::run {
 
@@ -109,10 +110,6 @@ std::vector<std::string> InputIssueLog::finish() {
     if (auto line = logs_[k].finish()) out.push_back(toString(InputIssue(k)) + (": " + *line));
   return out;
 }
-
-namespace {
-int64_t secondsToNs(double s) { return static_cast<int64_t>(s * 1e9); }
-}  // namespace
 
 CloudChecks::CloudChecks(const InputLimits& limits, InputIssueLog& log)
     : limits_(limits), log_(log), order_(secondsToNs(limits.max_stamp_jump)) {}

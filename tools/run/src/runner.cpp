@@ -10,7 +10,6 @@
 #include "stlio/io/tum.hpp"
 #include "stlio/run/accel_unit_watch.hpp"
 #include "stlio/run/benchmark_frames.hpp"
-#include "stlio/run/error_log.hpp"
 #include "stlio/run/input_checks.hpp"
 #include "stlio/run/label_cloud.hpp"
 #include "stlio/run/output_folder.hpp"
