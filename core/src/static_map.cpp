@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "point_lists.hpp"
 #include "recent_keys.hpp"
 #include "voxel_key.hpp"
 
@@ -20,11 +21,10 @@ struct RegionKeyHash {
   }
 };
 
-struct Region {
-  uint64_t cells = 0;  // occupied resolution cells (map side only), bit (x * n + y) * n + z
-  std::vector<Eigen::Vector3f> points;
-};
-using Regions = tsl::robin_map<RegionKey, Region, RegionKeyHash>;
+// Buckets per region key: robin_map's default of 0.5 leaves at least half the table empty, and
+// the index of a large map is then a third of its memory; robin-hood probing stays short when
+// fuller, and the key hash mixes well (voxel_key.hpp).
+constexpr float kMaxLoadFactor = 0.8f;
 
 // Keys come from the float point as stored and sent, so map and replica always agree.
 std::optional<RegionKey> regionOf(const Eigen::Vector3f& p, double inverse) {
@@ -47,36 +47,22 @@ bool keyLess(const RegionKey& a, const RegionKey& b) {
   return a.z < b.z;
 }
 
-// `each(visit)` calls visit(key, points) for every region.
-template <class ForEach>
-MapSnapshot snapshotOf(const ForEach& each, uint64_t version, double resolution,
-                       double removal_voxel) {
-  std::vector<std::pair<RegionKey, const std::vector<Eigen::Vector3f>*>> regions;
-  size_t points = 0;
-  each([&](const RegionKey& key, const std::vector<Eigen::Vector3f>& pts) {
-    regions.emplace_back(key, &pts);
-    points += pts.size();
-  });
-  std::sort(regions.begin(), regions.end(),
-            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
-  MapSnapshot s;
-  s.version = version;
-  s.resolution = resolution;
-  s.removal_voxel = removal_voxel;
-  s.points.reserve(points);
-  for (const auto& [key, pts] : regions) s.points.insert(s.points.end(), pts->begin(), pts->end());
-  return s;
-}
-
 }  // namespace
 
 // The map's regions live in a vector (the hash map holds their slot), so a slot stays valid while
-// regions are added and RecentKeys can remember it.
+// regions are added and RecentKeys can remember it. A region's points are a vector of their own,
+// not a PointLists list: the spacing search reads them for every point offered, and contiguous
+// points are faster to scan than a chain of nodes.
 struct StaticMap::Impl {
+  struct Region {
+    uint64_t cells = 0;  // occupied resolution cells, bit (x * n + y) * n + z
+    std::vector<Eigen::Vector3f> points;
+  };
+  Impl() { index.max_load_factor(kMaxLoadFactor); }
   tsl::robin_map<RegionKey, uint32_t, RegionKeyHash> index;
   std::vector<Region> slots;
   // Per slot: points offered for a free cell but crowded out since the region last kept one; at
-  // full_after (at most 255) the region is full. Apart from Region, which the replica shares.
+  // full_after (at most 255) the region is full. A vector of its own: Region stays 32 bytes.
   std::vector<uint8_t> crowded_in_row;
   std::vector<uint32_t> free_slots;
   uint64_t version = 0;
@@ -186,9 +172,9 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
     if (!k) continue;
     const auto it = m.index.find(*k);
     if (it == m.index.end()) continue;
-    Region& gone = m.slots[it->second];
+    Impl::Region& gone = m.slots[it->second];
     m.points -= gone.points.size();
-    gone = Region{};
+    gone = Impl::Region{};
     m.crowded_in_row[it->second] = 0;
     m.free_slots.push_back(it->second);
     m.index.erase(it);
@@ -242,7 +228,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
       m.index.emplace(*k, slot);
       recent.put(VoxelKey{k->x, k->y, k->z}, slot);
     }
-    Region& region = m.slots[slot];
+    Impl::Region& region = m.slots[slot];
     m.crowded_in_row[slot] = 0;
     region.cells |= cell;
     region.points.push_back(f);
@@ -254,10 +240,17 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
 
 MapSnapshot StaticMap::snapshot() const {
   const Impl& m = *impl_;
-  const auto each = [&](const auto& visit) {
-    for (const auto& [key, slot] : m.index) visit(key, m.slots[slot].points);
-  };
-  return snapshotOf(each, m.version, config_.resolution, config_.removal_voxel);
+  std::vector<std::pair<RegionKey, uint32_t>> regions(m.index.begin(), m.index.end());
+  std::sort(regions.begin(), regions.end(),
+            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
+  MapSnapshot s;
+  s.version = m.version;
+  s.resolution = config_.resolution;
+  s.removal_voxel = config_.removal_voxel;
+  s.points.reserve(m.points);
+  for (const auto& [key, slot] : regions)
+    s.points.insert(s.points.end(), m.slots[slot].points.begin(), m.slots[slot].points.end());
+  return s;
 }
 uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points; }
@@ -269,14 +262,18 @@ size_t StaticMap::memoryBytes() const {
   const Impl& m = *impl_;
   // A robin_map bucket: the value and its distance from the ideal bucket, padded.
   size_t bytes = m.index.bucket_count() * (sizeof(std::pair<RegionKey, uint32_t>) + 4);
-  bytes += m.slots.capacity() * sizeof(Region) + m.free_slots.capacity() * sizeof(uint32_t) +
+  bytes += m.slots.capacity() * sizeof(Impl::Region) + m.free_slots.capacity() * sizeof(uint32_t) +
            m.crowded_in_row.capacity();
-  for (const Region& r : m.slots) bytes += pointsBytes(r.points);
+  for (const Impl::Region& r : m.slots) bytes += pointsBytes(r.points);
   return bytes;
 }
 
+// The replica holds each region's points as a list in one pool (PointLists): it needs no cell
+// mask and no spacing search, only to append, to drop a region and to list it in order.
 struct StaticMapReplica::Impl {
-  Regions regions;
+  Impl() { regions.max_load_factor(kMaxLoadFactor); }
+  tsl::robin_map<RegionKey, PointLists::List, RegionKeyHash> regions;
+  PointLists pool;
   uint64_t version = 0;
   double resolution = 0, removal_voxel = 0;
   size_t points = 0;
@@ -288,18 +285,21 @@ StaticMapReplica::~StaticMapReplica() = default;
 void StaticMapReplica::reset(const MapSnapshot& snapshot) {
   if (!(snapshot.removal_voxel > 0))
     throw std::runtime_error("StaticMapReplica: snapshot without a removal voxel size");
-  Impl fresh;
-  fresh.version = snapshot.version;
-  fresh.resolution = snapshot.resolution;
-  fresh.removal_voxel = snapshot.removal_voxel;
   const double inverse = 1.0 / snapshot.removal_voxel;
-  for (const Eigen::Vector3f& p : snapshot.points) {
-    const std::optional<RegionKey> k = regionOf(p, inverse);
-    if (!k) throw std::runtime_error("StaticMapReplica: non-finite point in the snapshot");
-    fresh.regions[*k].points.push_back(p);
-    ++fresh.points;
-  }
-  *impl_ = std::move(fresh);
+  for (const Eigen::Vector3f& p : snapshot.points)
+    if (!regionOf(p, inverse))
+      throw std::runtime_error("StaticMapReplica: non-finite point in the snapshot");
+  // Validated: now replace (the old map's memory goes before the new one is built).
+  Impl& m = *impl_;
+  m.regions = {};
+  m.regions.max_load_factor(kMaxLoadFactor);
+  m.pool.reset();
+  m.version = snapshot.version;
+  m.resolution = snapshot.resolution;
+  m.removal_voxel = snapshot.removal_voxel;
+  m.points = snapshot.points.size();
+  for (const Eigen::Vector3f& p : snapshot.points)
+    m.pool.append(m.regions[*regionOf(p, inverse)], p);
 }
 
 void StaticMapReplica::apply(const MapDelta& delta) {
@@ -326,29 +326,35 @@ void StaticMapReplica::apply(const MapDelta& delta) {
   for (const RegionKey& k : delta.removed) {
     const auto it = m.regions.find(k);
     if (it == m.regions.end()) continue;
-    m.points -= it->second.points.size();
+    m.points -= m.pool.clear(it.value());
     m.regions.erase(it);
   }
-  for (const auto& [k, p] : adds) m.regions[k].points.push_back(p);
+  for (const auto& [k, p] : adds) m.pool.append(m.regions[k], p);
   m.points += adds.size();
   m.version = delta.version;
 }
 
 MapSnapshot StaticMapReplica::snapshot() const {
   const Impl& m = *impl_;
-  const auto each = [&](const auto& visit) {
-    for (const auto& [key, region] : m.regions) visit(key, region.points);
-  };
-  return snapshotOf(each, m.version, m.resolution, m.removal_voxel);
+  std::vector<std::pair<RegionKey, PointLists::List>> regions(m.regions.begin(), m.regions.end());
+  std::sort(regions.begin(), regions.end(),
+            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
+  MapSnapshot s;
+  s.version = m.version;
+  s.resolution = m.resolution;
+  s.removal_voxel = m.removal_voxel;
+  s.points.reserve(m.points);
+  for (const auto& [key, list] : regions)
+    m.pool.forEach(list, [&](const Eigen::Vector3f& p) { s.points.push_back(p); });
+  return s;
 }
 uint64_t StaticMapReplica::version() const { return impl_->version; }
 size_t StaticMapReplica::size() const { return impl_->points; }
 
 size_t StaticMapReplica::memoryBytes() const {
   const Impl& m = *impl_;
-  size_t bytes = m.regions.bucket_count() * (sizeof(std::pair<RegionKey, Region>) + 8);
-  for (const auto& [key, region] : m.regions) bytes += pointsBytes(region.points);
-  return bytes;
+  return m.regions.bucket_count() * (sizeof(std::pair<RegionKey, PointLists::List>) + 4) +
+         m.pool.memoryBytes();
 }
 
 }  // namespace stlio

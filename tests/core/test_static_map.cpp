@@ -253,6 +253,33 @@ TEST_CASE("static map: memoryBytes follows the points, in the map and in its rep
   CHECK(replica.memoryBytes() < replica_full - 10000 * sizeof(Eigen::Vector3f));
 }
 
+TEST_CASE("static map: regions cleared and refilled over and over reuse their memory") {
+  // A busy street: passers-by clear regions that later scans fill again. Neither the map nor its
+  // replica may grow with the number of times that happens.
+  StaticMap map(cellsOnly());
+  StaticMapReplica replica;
+  std::vector<Vector3d> points, walker;
+  for (int x = 0; x < 100; ++x)
+    for (int y = 0; y < 100; ++y)
+      points.push_back(Vector3d(x * 0.05 + 0.01, y * 0.05 + 0.01, 0.01));
+  for (int x = 0; x < 10; ++x) walker.push_back(Vector3d(x * 0.2 + 0.1, 1.1, 0.1));  // 10 regions
+  std::vector<size_t> map_bytes, replica_bytes;
+  for (int round = 0; round < 20; ++round) {
+    replica.apply(map.update(points, {}));
+    REQUIRE(map.size() == 10000);
+    replica.apply(map.update({}, walker));
+    REQUIRE(map.size() == 10000 - 10 * 16);  // 16 points per region
+    REQUIRE(replica.size() == map.size());
+    map_bytes.push_back(map.memoryBytes());
+    replica_bytes.push_back(replica.memoryBytes());
+  }
+  for (int round = 1; round < 20; ++round) {
+    CHECK(map_bytes[round] == map_bytes[0]);
+    CHECK(replica_bytes[round] == replica_bytes[0]);
+  }
+  requireSameSnapshot(replica.snapshot(), map.snapshot());
+}
+
 TEST_CASE("static map: a point in a free cell stays out when a kept point is within min_spacing") {
   StaticMap map;  // 0.05 m cells, 0.2 m regions, min_spacing 0.05
   const MapDelta d = map.update({Vector3d(0.04, 0.01, 0.01),    // kept
