@@ -12,6 +12,7 @@ add_library(stlio_daemon STATIC
   src/pipeline.cpp
   src/dds_publisher.cpp
   src/map_snapshots.cpp
+  src/process_memory.cpp
 )
 target_include_directories(stlio_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

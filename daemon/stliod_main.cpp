@@ -56,9 +56,10 @@ std::string statusLine(const daemon::Pipeline::Counters& c) {
          std::to_string(c.scans_published) + " published, " + std::to_string(c.scans_dropped) +
          " dropped, " + std::to_string(c.scans_rejected) + " rejected; IMU " +
          std::to_string(c.imu_received) + " (" + std::to_string(c.imu_rejected) +
-         " rejected); memory MB: process " + mb(c.process_rss_bytes) + ", long-term map " +
-         mb(c.long_term_map_bytes) + ", temporal window " + mb(c.temporal_window_bytes) +
-         ", static map " + mb(c.static_map_bytes);
+         " rejected); memory MB: process " + mb(c.process_rss_bytes) + ", heap in use " +
+         mb(c.heap_in_use_bytes) + ", long-term map " + mb(c.long_term_map_bytes) +
+         ", temporal window " + mb(c.temporal_window_bytes) + ", static map " +
+         mb(c.static_map_bytes);
 }
 
 void reload(const std::string& path, daemon::DaemonConfig& current, daemon::Pipeline& pipeline) {

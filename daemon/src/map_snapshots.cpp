@@ -4,6 +4,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include "process_memory.hpp"
 #include "stlio/dds/dds_error.hpp"
 
 namespace stlio::daemon {
@@ -48,14 +49,17 @@ void MapSnapshots::apply(Item& item) {
   }
   if (item.pose_time - last_snapshot_time_ < period_) return;
   last_snapshot_time_ = item.pose_time;
-  dds::MapSnapshotMessage snap;
-  snap.header = item.delta.header;
   try {
+    dds::MapSnapshotMessage snap;
+    snap.header = item.delta.header;
     snap.snapshot = replica_.snapshot();
     writer_.write(snap);
   } catch (const std::exception&) {
     // A slow late joiner (or no memory for the copy): the next snapshot comes a period later.
   }
+  // The snapshot and its serialised sample (each the size of the map) are gone: hand their pages
+  // back, here on this low-priority thread, once a period.
+  releaseFreeMemory();
 }
 
 void MapSnapshots::stop() {

@@ -2,16 +2,14 @@
 
 #include <readerwriterqueue/readerwriterqueue.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
 #include <deque>
-#include <fstream>
 #include <thread>
 #include <variant>
 
 #include "latency_window.hpp"
+#include "process_memory.hpp"
 #include "stlio/dds/scan_facts.hpp"
 #include "stlio/io/imu_convert.hpp"
 #include "stlio/run/error_log.hpp"
@@ -27,14 +25,6 @@ using Semaphore = moodycamel::spsc_sema::LightweightSemaphore;
 
 double msBetween(SteadyTime a, SteadyTime b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-// Resident set of this process (Linux /proc/self/statm), bytes; 0 when unreadable.
-uint64_t residentBytes() {
-  std::ifstream statm("/proc/self/statm");
-  uint64_t pages = 0, resident = 0;
-  if (!(statm >> pages >> resident)) return 0;
-  return resident * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
 }
 
 int64_t nowNs() {
@@ -381,7 +371,8 @@ struct Pipeline::Impl {
     s.memory = {{"process_rss", residentBytes()},
                 {"long_term_map", memory_long_term},
                 {"temporal_window", memory_window},
-                {"static_map", memory_static}};
+                {"static_map", memory_static},
+                {"heap_in_use", heapInUseBytes()}};
     last_status = now;
     sink.onStatus(s);
   }
@@ -503,6 +494,7 @@ Pipeline::Counters Pipeline::counters() const {
   c.scans_rejected = p.scans_rejected;
   c.scans_published = p.scans_published;
   c.process_rss_bytes = residentBytes();
+  c.heap_in_use_bytes = heapInUseBytes();
   c.long_term_map_bytes = p.memory_long_term;
   c.temporal_window_bytes = p.memory_window;
   c.static_map_bytes = p.memory_static;

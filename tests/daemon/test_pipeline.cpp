@@ -152,11 +152,12 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
   CHECK(sink.statuses.back().scans_processed == rec.clouds.size());
   // Memory: the process's, and the maps' as sampled when the estimator finished.
   CHECK(at_stop.process_rss_bytes > 0);
+  CHECK(at_stop.heap_in_use_bytes > 0);
   CHECK(at_stop.long_term_map_bytes > 0);
   CHECK(at_stop.temporal_window_bytes > 0);
   CHECK(at_stop.static_map_bytes > 0);
   const std::vector<dds::MemoryUse>& memory = sink.statuses.back().memory;
-  REQUIRE(memory.size() == 4);
+  REQUIRE(memory.size() == 5);
   CHECK(memory[0].component == "process_rss");
   CHECK(memory[0].bytes > 0);
   CHECK(memory[1].component == "long_term_map");
@@ -164,6 +165,8 @@ TEST_CASE("the pipeline gives the serial estimator's results, every scan once, i
   CHECK(memory[2].component == "temporal_window");
   CHECK(memory[3].component == "static_map");
   CHECK(memory[3].bytes == at_stop.static_map_bytes);
+  CHECK(memory[4].component == "heap_in_use");
+  CHECK(memory[4].bytes > 0);
 
   // Every pose went to the sink once, early: right before its scan's output (nothing of another
   // scan in between), and equal to the pose in that output.

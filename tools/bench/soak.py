@@ -87,9 +87,9 @@ def daemon_counters(log_text):
     return counters
 
 
-MEMORY_RE = re.compile(r"memory MB: process (\d+), long-term map (\d+), temporal window (\d+), "
-                       r"static map (\d+)")
-MEMORY_KEYS = ["process", "long_term_map", "temporal_window", "static_map"]
+MEMORY_RE = re.compile(r"memory MB: process (\d+), heap in use (\d+), long-term map (\d+), "
+                       r"temporal window (\d+), static map (\d+)")
+MEMORY_KEYS = ["process", "heap_in_use", "long_term_map", "temporal_window", "static_map"]
 
 
 class NotifyListener:

@@ -113,10 +113,10 @@ class Pipeline {
   struct Counters {
     uint64_t imu_received = 0, imu_rejected = 0, imu_overflows = 0;
     uint64_t scans_received = 0, scans_dropped = 0, scans_rejected = 0, scans_published = 0;
-    // Memory: the process's resident set now; the estimator's maps' heap as last sampled (once a
-    // status period, Lio::memory()).
-    uint64_t process_rss_bytes = 0, long_term_map_bytes = 0, temporal_window_bytes = 0,
-             static_map_bytes = 0;
+    // Memory: the process's resident set and the bytes it holds from malloc now; the estimator's
+    // maps' heap as last sampled (once a status period, Lio::memory()).
+    uint64_t process_rss_bytes = 0, heap_in_use_bytes = 0, long_term_map_bytes = 0,
+             temporal_window_bytes = 0, static_map_bytes = 0;
   };
   Counters counters() const;
   // Seconds since each stage thread last came round its loop (the watchdog's health check).
