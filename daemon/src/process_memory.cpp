@@ -5,6 +5,19 @@
 
 #include <fstream>
 
+// Under a sanitizer, malloc is the sanitizer's: ask its allocator, glibc's arenas are unused.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define STLIO_SANITIZER_ALLOCATOR 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define STLIO_SANITIZER_ALLOCATOR 1
+#endif
+#ifdef STLIO_SANITIZER_ALLOCATOR
+#include <sanitizer/allocator_interface.h>
+#endif
+
 namespace stlio::daemon {
 
 uint64_t residentBytes() {
@@ -15,8 +28,12 @@ uint64_t residentBytes() {
 }
 
 uint64_t heapInUseBytes() {
+#ifdef STLIO_SANITIZER_ALLOCATOR
+  return __sanitizer_get_current_allocated_bytes();
+#else
   const struct mallinfo2 m = mallinfo2();  // sums every arena (glibc 2.33+)
   return m.uordblks + m.hblkhd;
+#endif
 }
 
 void releaseFreeMemory() { malloc_trim(0); }
