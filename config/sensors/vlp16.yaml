@@ -47,5 +47,5 @@ map:
   max_points_per_plane: 1000
   max_voxels: 50000
   sigma_gate: 3.0
-  confirm_scans: 3      # a leaf fed by fewer scans is unconfirmed ...
+  confirm_scans: 10     # a leaf fed by fewer scans is unconfirmed ...
   forget_after: 100     # ... and dropped after this many scans without a point

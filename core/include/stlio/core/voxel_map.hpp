@@ -24,8 +24,10 @@ struct VoxelMapConfig {
   // Forgetting what passing objects leave (walkers' legs beside a floor, a car's flank): a leaf
   // whose points came from fewer than confirm_scans scans, and that has had no point for
   // forget_after insert() calls (scans), is dropped, and so is a voxel left with nothing.
-  // Surfaces the sensor keeps seeing are confirmed within a few scans; 0 = never forget.
-  int confirm_scans = 3;
+  // Surfaces the sensor keeps seeing are confirmed within a second; a walker stays in a leaf
+  // for a few scans, so 3 kept most traces (600 s of street_walk VLP-16: M_v 81 MB at 3, 58 MB at
+  // 10, ATE unchanged). forget_after 0 = never forget.
+  int confirm_scans = 10;
   uint32_t forget_after = 100;
 };
 
