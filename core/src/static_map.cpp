@@ -47,6 +47,25 @@ bool keyLess(const RegionKey& a, const RegionKey& b) {
   return a.z < b.z;
 }
 
+// The canonical snapshot shared by map and replica: regions sorted by key, each region's points
+// in the order they were added. `index` maps RegionKey to whatever `appendRegion(value, out)`
+// needs to append that region's points to `out`.
+template <class Index, class AppendRegion>
+MapSnapshot snapshotOf(const Index& index, size_t points, uint64_t version, double resolution,
+                       double removal_voxel, const AppendRegion& appendRegion) {
+  std::vector<std::pair<RegionKey, typename Index::mapped_type>> regions(index.begin(),
+                                                                         index.end());
+  std::sort(regions.begin(), regions.end(),
+            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
+  MapSnapshot s;
+  s.version = version;
+  s.resolution = resolution;
+  s.removal_voxel = removal_voxel;
+  s.points.reserve(points);
+  for (const auto& [key, value] : regions) appendRegion(value, s.points);
+  return s;
+}
+
 }  // namespace
 
 // The map's regions live in a vector (the hash map holds their slot), so a slot stays valid while
@@ -240,17 +259,11 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
 
 MapSnapshot StaticMap::snapshot() const {
   const Impl& m = *impl_;
-  std::vector<std::pair<RegionKey, uint32_t>> regions(m.index.begin(), m.index.end());
-  std::sort(regions.begin(), regions.end(),
-            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
-  MapSnapshot s;
-  s.version = m.version;
-  s.resolution = config_.resolution;
-  s.removal_voxel = config_.removal_voxel;
-  s.points.reserve(m.points);
-  for (const auto& [key, slot] : regions)
-    s.points.insert(s.points.end(), m.slots[slot].points.begin(), m.slots[slot].points.end());
-  return s;
+  return snapshotOf(m.index, m.points, m.version, config_.resolution, config_.removal_voxel,
+                    [&](uint32_t slot, std::vector<Eigen::Vector3f>& out) {
+                      const std::vector<Eigen::Vector3f>& pts = m.slots[slot].points;
+                      out.insert(out.end(), pts.begin(), pts.end());
+                    });
 }
 uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points; }
@@ -336,17 +349,10 @@ void StaticMapReplica::apply(const MapDelta& delta) {
 
 MapSnapshot StaticMapReplica::snapshot() const {
   const Impl& m = *impl_;
-  std::vector<std::pair<RegionKey, PointLists::List>> regions(m.regions.begin(), m.regions.end());
-  std::sort(regions.begin(), regions.end(),
-            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
-  MapSnapshot s;
-  s.version = m.version;
-  s.resolution = m.resolution;
-  s.removal_voxel = m.removal_voxel;
-  s.points.reserve(m.points);
-  for (const auto& [key, list] : regions)
-    m.pool.forEach(list, [&](const Eigen::Vector3f& p) { s.points.push_back(p); });
-  return s;
+  return snapshotOf(m.regions, m.points, m.version, m.resolution, m.removal_voxel,
+                    [&](const PointLists::List& list, std::vector<Eigen::Vector3f>& out) {
+                      m.pool.forEach(list, [&](const Eigen::Vector3f& p) { out.push_back(p); });
+                    });
 }
 uint64_t StaticMapReplica::version() const { return impl_->version; }
 size_t StaticMapReplica::size() const { return impl_->points; }
