@@ -1,6 +1,7 @@
 #include "stlio/core/dynamic_detector.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <limits>
@@ -34,10 +35,14 @@ DynamicDetector::DynamicDetector(const DynamicConfig& config)
 void DynamicDetector::begin(double end_time, std::vector<Eigen::Vector3d> body,
                             std::vector<double> times) {
   end_time_ = end_time;
-  window_.expire(end_time);
-  tbb::parallel_for(size_t{0}, grids_.size(), [&](size_t g) { grids_[g].expire(end_time); });
   times_ = std::move(times);
-  classifier_.reset(std::move(body), times_);
+  // The window's expiry and the classifier's per-scan index touch disjoint state.
+  tbb::parallel_invoke(
+      [&] {
+        window_.expire(end_time);
+        tbb::parallel_for(size_t{0}, grids_.size(), [&](size_t g) { grids_[g].expire(end_time); });
+      },
+      [&] { classifier_.reset(std::move(body), times_); });
 }
 
 void DynamicDetector::classify(const Eigen::Isometry3d& world_T_body) {

@@ -8,6 +8,7 @@ namespace stlio {
 
 void ScanConsensus::build(const std::vector<Eigen::Vector3d>& points, double cell) {
   tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> index;
+  index.reserve(points.size());
   const double inv = 1.0 / cell;
   cell_of_.assign(points.size(), UINT32_MAX);
   for (size_t i = 0; i < points.size(); ++i) {
@@ -15,17 +16,27 @@ void ScanConsensus::build(const std::vector<Eigen::Vector3d>& points, double cel
     if (!k) continue;
     cell_of_[i] = index.try_emplace(*k, static_cast<uint32_t>(index.size())).first->second;
   }
-  block_of_.assign(points.size(), {-1, -1, -1, -1, -1, -1, -1, -1});
+  // A point's surroundings depend only on the cell its shifted position falls in, which several
+  // points share: each such block is looked up once.
+  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
+  block_index.reserve(points.size());
+  blocks_.clear();
+  block_of_.assign(points.size(), UINT32_MAX);
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * cell);
   for (size_t i = 0; i < points.size(); ++i) {
     const std::optional<VoxelKey> base = voxelKeyOf(points[i] - half, inv);
     if (!base) continue;
+    const auto [at, made] = block_index.try_emplace(*base, static_cast<uint32_t>(blocks_.size()));
+    block_of_[i] = at->second;
+    if (!made) continue;
+    std::array<int32_t, 8>& block = blocks_.emplace_back();
+    block.fill(-1);
     int n = 0;
     for (int32_t dx = 0; dx <= 1; ++dx)
       for (int32_t dy = 0; dy <= 1; ++dy)
         for (int32_t dz = 0; dz <= 1; ++dz) {
           const auto it = index.find(VoxelKey{base->x + dx, base->y + dy, base->z + dz});
-          if (it != index.end()) block_of_[i][n++] = static_cast<int32_t>(it->second);
+          if (it != index.end()) block[n++] = static_cast<int32_t>(it->second);
         }
   }
   total_.assign(index.size(), 0);
@@ -45,8 +56,9 @@ void ScanConsensus::apply(const std::vector<Stability>& raw, double share, int m
   }
   for (size_t i = 0; i < raw.size(); ++i) {
     if (raw[i] == Stability::kUnstable) continue;
+    if (block_of_[i] == UINT32_MAX) continue;
     uint32_t total = 0, unstable = 0;
-    for (int32_t c : block_of_[i]) {
+    for (int32_t c : blocks_[block_of_[i]]) {
       if (c < 0) break;
       total += total_[static_cast<size_t>(c)];
       unstable += unstable_[static_cast<size_t>(c)];

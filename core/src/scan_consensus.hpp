@@ -23,9 +23,10 @@ class ScanConsensus {
              std::vector<Stability>& out);
 
  private:
-  std::vector<uint32_t> cell_of_;                 // per point
-  std::vector<std::array<int32_t, 8>> block_of_;  // per point: cell indices, -1 for none
-  std::vector<uint32_t> total_, unstable_;        // per cell
+  std::vector<uint32_t> cell_of_;               // per point
+  std::vector<uint32_t> block_of_;              // per point: its block, UINT32_MAX for none
+  std::vector<std::array<int32_t, 8>> blocks_;  // per block: cell indices, -1 for none
+  std::vector<uint32_t> total_, unstable_;      // per cell
 };
 
 }  // namespace stlio

@@ -110,15 +110,36 @@ struct StaticMap::Impl {
   }
 
   // Whether a kept point lies within `spacing` of p, whose cell has global coordinates g (region
-  // key * cells_per_edge + cell in the region). Only regions that hold an occupied cell within
-  // `window` cells of g are searched, point by point.
+  // key * cells_per_edge + cell in the region) and whose own region is in `own_slot` (kAbsent if
+  // none). Only regions that hold an occupied cell within `window` cells of g are searched,
+  // point by point; the own region first, as it most often holds the point that crowds p out.
   // 64-bit cell coordinates: a region key near the 2^30 limit of voxelKeyOf times 4 cells
   // would overflow 32 bits.
-  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g,
+  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g, uint32_t own_slot,
                RecentKeys<>& recent) const {
     if (!(spacing > 0)) return false;
     const int64_t n = cells_per_edge;
     const auto regionOfCell = [n](int64_t c) { return c >= 0 ? c / n : -((-c - 1) / n) - 1; };
+    // Whether region r, at region coordinates (rx, ry, rz), holds a point within spacing of p.
+    const auto holdsNear = [&](const Region& r, int64_t rx, int64_t ry, int64_t rz) {
+      // The window's cells inside this region, as a mask of its cell bits.
+      const int64_t base[3] = {rx * n, ry * n, rz * n};
+      int from[3], to[3];  // within the region: 0 .. n - 1
+      for (int a = 0; a < 3; ++a) {
+        from[a] = static_cast<int>(std::max<int64_t>(g[a] - window - base[a], 0));
+        to[a] = static_cast<int>(std::min<int64_t>(g[a] + window - base[a], n - 1));
+      }
+      const uint64_t row = (uint64_t{1} << (to[2] - from[2] + 1)) - 1;
+      uint64_t mask = 0;
+      for (int x = from[0]; x <= to[0]; ++x)
+        for (int y = from[1]; y <= to[1]; ++y) mask |= row << ((x * n + y) * n + from[2]);
+      if (!(r.cells & mask)) return false;
+      for (const Eigen::Vector3f& q : r.points)
+        if ((q - p).squaredNorm() < spacing2) return true;
+      return false;
+    };
+    const int64_t own[3] = {regionOfCell(g[0]), regionOfCell(g[1]), regionOfCell(g[2])};
+    if (own_slot != kAbsent && holdsNear(slots[own_slot], own[0], own[1], own[2])) return true;
     std::array<int64_t, 3> lo, hi;
     for (int a = 0; a < 3; ++a) {
       lo[a] = regionOfCell(g[a] - window);
@@ -127,25 +148,11 @@ struct StaticMap::Impl {
     for (int64_t rx = lo[0]; rx <= hi[0]; ++rx)
       for (int64_t ry = lo[1]; ry <= hi[1]; ++ry)
         for (int64_t rz = lo[2]; rz <= hi[2]; ++rz) {
+          if (rx == own[0] && ry == own[1] && rz == own[2]) continue;
           const RegionKey key{static_cast<int32_t>(rx), static_cast<int32_t>(ry),
                               static_cast<int32_t>(rz)};
           const uint32_t slot = lookup(key, recent);
-          if (slot == kAbsent) continue;
-          const Region& r = slots[slot];
-          // The window's cells inside this region, as a mask of its cell bits.
-          const int64_t base[3] = {rx * n, ry * n, rz * n};
-          int from[3], to[3];  // within the region: 0 .. n - 1
-          for (int a = 0; a < 3; ++a) {
-            from[a] = static_cast<int>(std::max<int64_t>(g[a] - window - base[a], 0));
-            to[a] = static_cast<int>(std::min<int64_t>(g[a] + window - base[a], n - 1));
-          }
-          const uint64_t row = (uint64_t{1} << (to[2] - from[2] + 1)) - 1;
-          uint64_t mask = 0;
-          for (int x = from[0]; x <= to[0]; ++x)
-            for (int y = from[1]; y <= to[1]; ++y) mask |= row << ((x * n + y) * n + from[2]);
-          if (!(r.cells & mask)) continue;
-          for (const Eigen::Vector3f& q : r.points)
-            if ((q - p).squaredNorm() < spacing2) return true;
+          if (slot != kAbsent && holdsNear(slots[slot], rx, ry, rz)) return true;
         }
     return false;
   }
@@ -225,7 +232,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
         continue;
       }
     }
-    if (m.crowded(f, g, recent)) {
+    if (m.crowded(f, g, slot, recent)) {
       ++m.crowded_out;
       if (slot != Impl::kAbsent && m.full_after > 0 && ++m.crowded_in_row[slot] == m.full_after)
         m.slots[slot].points.shrink_to_fit();  // full: it keeps what it holds
