@@ -33,6 +33,9 @@ std::optional<RegionKey> regionOf(const Eigen::Vector3f& p, double inverse) {
   return RegionKey{k->x, k->y, k->z};
 }
 
+// Recent block lookups of one update (block key -> block).
+using RegionCache = RecentKeys<>;
+
 // A heap block's bookkeeping (glibc: 8 bytes, rounded up to 16).
 constexpr size_t kHeapBlockOverhead = 16;
 
@@ -48,13 +51,12 @@ bool keyLess(const RegionKey& a, const RegionKey& b) {
 }
 
 // The canonical snapshot shared by map and replica: regions sorted by key, each region's points
-// in the order they were added. `index` maps RegionKey to whatever `appendRegion(value, out)`
-// needs to append that region's points to `out`.
-template <class Index, class AppendRegion>
-MapSnapshot snapshotOf(const Index& index, size_t points, uint64_t version, double resolution,
-                       double removal_voxel, const AppendRegion& appendRegion) {
-  std::vector<std::pair<RegionKey, typename Index::mapped_type>> regions(index.begin(),
-                                                                         index.end());
+// in the order they were added. `regions` pairs each RegionKey with whatever
+// `appendRegion(value, out)` needs to append that region's points to `out`.
+template <class Value, class AppendRegion>
+MapSnapshot snapshotOf(std::vector<std::pair<RegionKey, Value>> regions, size_t points,
+                       uint64_t version, double resolution, double removal_voxel,
+                       const AppendRegion& appendRegion) {
   std::sort(regions.begin(), regions.end(),
             [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
   MapSnapshot s;
@@ -68,22 +70,54 @@ MapSnapshot snapshotOf(const Index& index, size_t points, uint64_t version, doub
 
 }  // namespace
 
-// The map's regions live in a vector (the hash map holds their slot), so a slot stays valid while
-// regions are added and RecentKeys can remember it. A region's points are a vector of their own,
-// not a PointLists list: the spacing search reads them for every point offered, and contiguous
-// points are faster to scan than a chain of nodes.
+// The map's regions live in a vector (their index holds their slot), so a slot stays valid
+// while regions are added and the lookup cache can remember it. A region's points are a vector of
+// their own, not a PointLists list: the spacing search reads them for every point offered, and
+// contiguous points are faster to scan than a chain of nodes.
+//
+// The index is two-level: blocks of 4 x 4 x 4 regions in a hash map, each block an array of its
+// regions' slots. A scan touches tens of thousands of regions, most of them for the first time
+// in that scan, and in a flat table of regions each first touch was a cache miss; a point's own
+// region and the neighbours its spacing search asks for mostly share a block, and the table of
+// blocks is a sixteenth the size. On surfaces a block holds about 11 regions, so the blocks cost
+// what the flat table's buckets did.
 struct StaticMap::Impl {
   struct Region {
     uint64_t cells = 0;  // occupied resolution cells, bit (x * n + y) * n + z
     std::vector<Eigen::Vector3f> points;
   };
-  Impl() { index.max_load_factor(kMaxLoadFactor); }
-  tsl::robin_map<RegionKey, uint32_t, RegionKeyHash> index;
+  static constexpr int32_t kBlockEdge = 4;  // regions per block edge
+  static constexpr int kBlockRegions = kBlockEdge * kBlockEdge * kBlockEdge;
+  // A slot for "no region", in blocks and in the lookup cache (which remembers absences too: a
+  // block created later in the same update is put into the cache, replacing it).
+  static constexpr uint32_t kAbsent = RegionCache::kNone - 1;
+  struct Block {
+    std::array<uint32_t, kBlockRegions> slots;  // per region of the block, kAbsent for none
+    uint32_t regions = 0;
+  };
+  // Region key -> its block's key and its place in the block. Keys stay within +-2^30
+  // (voxelKeyOf), so -v cannot overflow.
+  static int32_t blockOf(int32_t v) {
+    return v >= 0 ? v / kBlockEdge : -((-v - 1) / kBlockEdge) - 1;
+  }
+  static VoxelKey blockKeyOf(const RegionKey& k) {
+    return VoxelKey{blockOf(k.x), blockOf(k.y), blockOf(k.z)};
+  }
+  static int placeInBlock(const RegionKey& k, const VoxelKey& b) {
+    return ((k.x - b.x * kBlockEdge) * kBlockEdge + (k.y - b.y * kBlockEdge)) * kBlockEdge +
+           (k.z - b.z * kBlockEdge);
+  }
+
+  Impl() { block_index.max_load_factor(kMaxLoadFactor); }
+  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
+  std::vector<Block> blocks;
+  std::vector<uint32_t> free_blocks;
   std::vector<Region> slots;
   // Per slot: points offered for a free cell but crowded out since the region last kept one; at
   // full_after (at most 255) the region is full. A vector of its own: Region stays 32 bytes.
   std::vector<uint8_t> crowded_in_row;
   std::vector<uint32_t> free_slots;
+  size_t regions = 0;
   uint64_t version = 0;
   size_t points = 0;
   size_t refused = 0, crowded_out = 0, full_out = 0;
@@ -94,19 +128,84 @@ struct StaticMap::Impl {
   float spacing2 = 0.0025f;
   int window = 1;  // cells on each side a kept point within `spacing` can lie in
 
-  // RecentKeys' slot for a key the map does not hold (the cache remembers absences too: a region
-  // created later in the same update is put into the cache, replacing it).
-  static constexpr uint32_t kAbsent = RecentKeys<>::kNone - 1;
-
-  uint32_t lookup(const RegionKey& k, RecentKeys<>& recent) const {
-    const VoxelKey vk{k.x, k.y, k.z};
-    uint32_t slot = recent.find(vk);
-    if (slot == RecentKeys<>::kNone) {
-      const auto it = index.find(k);
-      slot = it == index.end() ? kAbsent : it->second;
-      recent.put(vk, slot);
+  uint32_t findBlock(const VoxelKey& b) const {
+    const auto it = block_index.find(b);
+    return it == block_index.end() ? kAbsent : it->second;
+  }
+  uint32_t findBlock(const VoxelKey& b, RegionCache& recent) const {
+    uint32_t block = recent.find(b);
+    if (block == RegionCache::kNone) {
+      block = findBlock(b);
+      recent.put(b, block);
     }
-    return slot;
+    return block;
+  }
+  // The slot of region k, or kAbsent.
+  uint32_t lookup(const RegionKey& k, RegionCache& recent) const {
+    const VoxelKey b = blockKeyOf(k);
+    const uint32_t block = findBlock(b, recent);
+    return block == kAbsent ? kAbsent : blocks[block].slots[placeInBlock(k, b)];
+  }
+
+  // Files a new region's slot under k, making its block if need be.
+  void fileRegion(const RegionKey& k, uint32_t slot, RegionCache& recent) {
+    const VoxelKey b = blockKeyOf(k);
+    uint32_t block = findBlock(b, recent);
+    if (block == kAbsent) {
+      if (free_blocks.empty()) {
+        block = static_cast<uint32_t>(blocks.size());
+        blocks.emplace_back();
+      } else {
+        block = free_blocks.back();
+        free_blocks.pop_back();
+      }
+      blocks[block].slots.fill(kAbsent);
+      blocks[block].regions = 0;
+      block_index.emplace(b, block);
+      recent.put(b, block);
+    }
+    blocks[block].slots[placeInBlock(k, b)] = slot;
+    ++blocks[block].regions;
+    ++regions;
+  }
+
+  // Drops region k (if held) and returns whether it was; its block goes when it empties.
+  bool dropRegion(const RegionKey& k) {
+    const VoxelKey b = blockKeyOf(k);
+    const auto it = block_index.find(b);
+    if (it == block_index.end()) return false;
+    Block& block = blocks[it->second];
+    uint32_t& slot = block.slots[placeInBlock(k, b)];
+    if (slot == kAbsent) return false;
+    points -= slots[slot].points.size();
+    slots[slot] = Region{};
+    crowded_in_row[slot] = 0;
+    free_slots.push_back(slot);
+    slot = kAbsent;
+    --regions;
+    if (--block.regions == 0) {
+      free_blocks.push_back(it->second);
+      block_index.erase(it);
+    }
+    return true;
+  }
+
+  // Every region with its slot, in no particular order.
+  std::vector<std::pair<RegionKey, uint32_t>> regionSlots() const {
+    std::vector<std::pair<RegionKey, uint32_t>> out;
+    out.reserve(regions);
+    for (const auto& [b, block] : block_index) {
+      const Block& blk = blocks[block];
+      for (int i = 0; i < kBlockRegions; ++i) {
+        if (blk.slots[i] == kAbsent) continue;
+        const int32_t dz = i % kBlockEdge, dy = (i / kBlockEdge) % kBlockEdge,
+                      dx = i / (kBlockEdge * kBlockEdge);
+        out.emplace_back(
+            RegionKey{b.x * kBlockEdge + dx, b.y * kBlockEdge + dy, b.z * kBlockEdge + dz},
+            blk.slots[i]);
+      }
+    }
+    return out;
   }
 
   // Whether a kept point lies within `spacing` of p, whose cell has global coordinates g (region
@@ -116,7 +215,7 @@ struct StaticMap::Impl {
   // 64-bit cell coordinates: a region key near the 2^30 limit of voxelKeyOf times 4 cells
   // would overflow 32 bits.
   bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g, uint32_t own_slot,
-               RecentKeys<>& recent) const {
+               RegionCache& recent) const {
     if (!(spacing > 0)) return false;
     const int64_t n = cells_per_edge;
     const auto regionOfCell = [n](int64_t c) { return c >= 0 ? c / n : -((-c - 1) / n) - 1; };
@@ -196,18 +295,11 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
   for (const Eigen::Vector3d& p : dynamic_points) {
     const std::optional<RegionKey> k = regionOf(p.cast<float>(), m.inverse_region);
     if (!k) continue;
-    const auto it = m.index.find(*k);
-    if (it == m.index.end()) continue;
-    Impl::Region& gone = m.slots[it->second];
-    m.points -= gone.points.size();
-    gone = Impl::Region{};
-    m.crowded_in_row[it->second] = 0;
-    m.free_slots.push_back(it->second);
-    m.index.erase(it);
+    if (!m.dropRegion(*k)) continue;
     delta.removed.push_back(*k);
   }
   const int n = m.cells_per_edge;
-  RecentKeys<> recent;  // made after the removals: every slot it learns stays valid
+  RegionCache recent;  // made after the removals: every block it learns stays valid
   for (const Eigen::Vector3d& p : static_points) {
     const Eigen::Vector3f f = p.cast<float>();
     const std::optional<RegionKey> k = regionOf(f, m.inverse_region);
@@ -251,8 +343,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
         slot = m.free_slots.back();
         m.free_slots.pop_back();
       }
-      m.index.emplace(*k, slot);
-      recent.put(VoxelKey{k->x, k->y, k->z}, slot);
+      m.fileRegion(*k, slot, recent);
     }
     Impl::Region& region = m.slots[slot];
     m.crowded_in_row[slot] = 0;
@@ -266,7 +357,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
 
 MapSnapshot StaticMap::snapshot() const {
   const Impl& m = *impl_;
-  return snapshotOf(m.index, m.points, m.version, config_.resolution, config_.removal_voxel,
+  return snapshotOf(m.regionSlots(), m.points, m.version, config_.resolution, config_.removal_voxel,
                     [&](uint32_t slot, std::vector<Eigen::Vector3f>& out) {
                       const std::vector<Eigen::Vector3f>& pts = m.slots[slot].points;
                       out.insert(out.end(), pts.begin(), pts.end());
@@ -281,7 +372,8 @@ size_t StaticMap::fullRegionPoints() const { return impl_->full_out; }
 size_t StaticMap::memoryBytes() const {
   const Impl& m = *impl_;
   // A robin_map bucket: the value and its distance from the ideal bucket, padded.
-  size_t bytes = m.index.bucket_count() * (sizeof(std::pair<RegionKey, uint32_t>) + 4);
+  size_t bytes = m.block_index.bucket_count() * (sizeof(std::pair<VoxelKey, uint32_t>) + 4);
+  bytes += m.blocks.capacity() * sizeof(Impl::Block) + m.free_blocks.capacity() * sizeof(uint32_t);
   bytes += m.slots.capacity() * sizeof(Impl::Region) + m.free_slots.capacity() * sizeof(uint32_t) +
            m.crowded_in_row.capacity();
   for (const Impl::Region& r : m.slots) bytes += pointsBytes(r.points);
@@ -356,10 +448,12 @@ void StaticMapReplica::apply(const MapDelta& delta) {
 
 MapSnapshot StaticMapReplica::snapshot() const {
   const Impl& m = *impl_;
-  return snapshotOf(m.regions, m.points, m.version, m.resolution, m.removal_voxel,
-                    [&](const PointLists::List& list, std::vector<Eigen::Vector3f>& out) {
-                      m.pool.forEach(list, [&](const Eigen::Vector3f& p) { out.push_back(p); });
-                    });
+  return snapshotOf(
+      std::vector<std::pair<RegionKey, PointLists::List>>(m.regions.begin(), m.regions.end()),
+      m.points, m.version, m.resolution, m.removal_voxel,
+      [&](const PointLists::List& list, std::vector<Eigen::Vector3f>& out) {
+        m.pool.forEach(list, [&](const Eigen::Vector3f& p) { out.push_back(p); });
+      });
 }
 uint64_t StaticMapReplica::version() const { return impl_->version; }
 size_t StaticMapReplica::size() const { return impl_->points; }

@@ -402,3 +402,32 @@ TEST_CASE("static map: the spacing search is well defined far from the origin") 
   CHECK(d.added.size() == 2);  // 64 m apart (floats there are 16 m apart)
   CHECK(map.update({Vector3d(2.1e8, -2.1e8, 5)}, {}).added.empty());
 }
+
+TEST_CASE("static map: spacing and removals work across the index's blocks, at negative keys too") {
+  // The map indexes its 0.2 m regions in blocks of 4 x 4 x 4 (0.8 m): x = -0.799 lies in region
+  // -4 (block -1), x = -0.801 in region -5 (block -2), x = 0.801 in region 4 (block 1).
+  StaticMap map;
+  StaticMapReplica replica;
+  MapDelta d = map.update({Vector3d(-0.799, -0.799, -0.799), Vector3d(-0.801, -0.801, -0.801),
+                           Vector3d(0.799, 0.01, 0.01), Vector3d(0.801, 0.01, 0.01)},
+                          {});
+  REQUIRE(d.added.size() == 2);  // each second point lies 0.0035 / 0.002 m from a kept one
+  CHECK(d.added[0] == Eigen::Vector3f(-0.799f, -0.799f, -0.799f));
+  CHECK(d.added[1] == Eigen::Vector3f(0.799f, 0.01f, 0.01f));
+  CHECK(map.crowdedPoints() == 2);
+  replica.apply(d);
+  // Clearing the only region of block -1 frees the block; its neighbour in block -2 then keeps a
+  // point, and a point in the freed block's space is kept again.
+  d = map.update({Vector3d(-0.801, -0.801, -0.801), Vector3d(-0.75, -0.75, -0.75)},
+                 {Vector3d(-0.7, -0.7, -0.7)});
+  REQUIRE(d.removed.size() == 1);
+  CHECK(d.removed[0] == RegionKey{-4, -4, -4});
+  REQUIRE(d.added.size() == 2);
+  CHECK(map.size() == 3);
+  replica.apply(d);
+  requireSameSnapshot(replica.snapshot(), map.snapshot());
+  // A removal in a region the map never held changes nothing.
+  d = map.update({}, {Vector3d(-3.3, 5.1, -0.1)});
+  CHECK(d.removed.empty());
+  CHECK(map.size() == 3);
+}
