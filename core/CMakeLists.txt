@@ -28,6 +28,7 @@ add_library(stlio_core STATIC
   src/posed_mapping.cpp
   src/short_term_static_map.cpp
   src/static_map.cpp
+  src/static_map_replica.cpp
   src/label_upsampling.cpp
   src/spatial_consistency.cpp
   src/static_mapping.cpp

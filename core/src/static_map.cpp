@@ -1,5 +1,6 @@
 #include "stlio/core/static_map.hpp"
 
+#include <tbb/parallel_invoke.h>
 #include <tsl/robin_map.h>
 
 #include <algorithm>
@@ -8,32 +9,19 @@
 #include <stdexcept>
 #include <string>
 
-#include "point_lists.hpp"
 #include "recent_keys.hpp"
+#include "static_map_regions.hpp"
 #include "voxel_key.hpp"
 
 namespace stlio {
+
+using static_map_detail::kMaxLoadFactor;
+using static_map_detail::regionOf;
+using static_map_detail::snapshotOf;
+
 namespace {
 
-struct RegionKeyHash {
-  size_t operator()(const RegionKey& k) const noexcept {
-    return VoxelKeyHash()(VoxelKey{k.x, k.y, k.z});
-  }
-};
-
-// Buckets per region key: robin_map's default of 0.5 leaves at least half the table empty, and
-// the index of a large map is then a third of its memory; robin-hood probing stays short when
-// fuller, and the key hash mixes well (voxel_key.hpp).
-constexpr float kMaxLoadFactor = 0.8f;
-
-// Keys come from the float point as stored and sent, so map and replica always agree.
-std::optional<RegionKey> regionOf(const Eigen::Vector3f& p, double inverse) {
-  const std::optional<VoxelKey> k = voxelKeyOf(p.cast<double>(), inverse);
-  if (!k) return std::nullopt;
-  return RegionKey{k->x, k->y, k->z};
-}
-
-// Recent block lookups of one update (block key -> block).
+// Recent block lookups of one pass over a stripe class (block key -> block).
 using RegionCache = RecentKeys<>;
 
 // A heap block's bookkeeping (glibc: 8 bytes, rounded up to 16).
@@ -42,30 +30,6 @@ constexpr size_t kHeapBlockOverhead = 16;
 size_t pointsBytes(const std::vector<Eigen::Vector3f>& points) {
   return points.capacity() == 0 ? 0
                                 : points.capacity() * sizeof(Eigen::Vector3f) + kHeapBlockOverhead;
-}
-
-bool keyLess(const RegionKey& a, const RegionKey& b) {
-  if (a.x != b.x) return a.x < b.x;
-  if (a.y != b.y) return a.y < b.y;
-  return a.z < b.z;
-}
-
-// The canonical snapshot shared by map and replica: regions sorted by key, each region's points
-// in the order they were added. `regions` pairs each RegionKey with whatever
-// `appendRegion(value, out)` needs to append that region's points to `out`.
-template <class Value, class AppendRegion>
-MapSnapshot snapshotOf(std::vector<std::pair<RegionKey, Value>> regions, size_t points,
-                       uint64_t version, double resolution, double removal_voxel,
-                       const AppendRegion& appendRegion) {
-  std::sort(regions.begin(), regions.end(),
-            [](const auto& a, const auto& b) { return keyLess(a.first, b.first); });
-  MapSnapshot s;
-  s.version = version;
-  s.resolution = resolution;
-  s.removal_voxel = removal_voxel;
-  s.points.reserve(points);
-  for (const auto& [key, value] : regions) appendRegion(value, s.points);
-  return s;
 }
 
 }  // namespace
@@ -78,9 +42,15 @@ MapSnapshot snapshotOf(std::vector<std::pair<RegionKey, Value>> regions, size_t 
 // The index is two-level: blocks of 4 x 4 x 4 regions in a hash map, each block an array of its
 // regions' slots. A scan touches tens of thousands of regions, most of them for the first time
 // in that scan, and in a flat table of regions each first touch was a cache miss; a point's own
-// region and the neighbours its spacing search asks for mostly share a block, and the table of
-// blocks is a sixteenth the size. On surfaces a block holds about 11 regions, so the blocks cost
-// what the flat table's buckets did.
+// region and the neighbours its spacing search asks for mostly share a block. On surfaces a
+// block holds about 11 regions, so the blocks cost what the flat table's buckets did.
+//
+// Two cores share an update: the blocks fall into stripes along x, one block (0.8 m) wide, and
+// stripe s into shard s mod 4, each shard with its own index and storage. A point's spacing
+// search reaches at most into the next region, so into the next stripe: shards 0 and 2 never
+// touch each other's stripes and are filled at the same time while 1 and 3 stand still, then 1
+// and 3. A scan's points are thus offered shard by shard (0, 2, 1, 3), each shard's in input
+// order; the result does not depend on the number of threads.
 struct StaticMap::Impl {
   struct Region {
     uint64_t cells = 0;  // occupied resolution cells, bit (x * n + y) * n + z
@@ -88,13 +58,15 @@ struct StaticMap::Impl {
   };
   static constexpr int32_t kBlockEdge = 4;  // regions per block edge
   static constexpr int kBlockRegions = kBlockEdge * kBlockEdge * kBlockEdge;
+  static constexpr int kShards = 4;
   // A slot for "no region", in blocks and in the lookup cache (which remembers absences too: a
-  // block created later in the same update is put into the cache, replacing it).
+  // block created later in the same pass is put into the cache, replacing it).
   static constexpr uint32_t kAbsent = RegionCache::kNone - 1;
   struct Block {
     std::array<uint32_t, kBlockRegions> slots;  // per region of the block, kAbsent for none
     uint32_t regions = 0;
   };
+
   // Region key -> its block's key and its place in the block. Keys stay within +-2^30
   // (voxelKeyOf), so -v cannot overflow.
   static int32_t blockOf(int32_t v) {
@@ -107,114 +79,131 @@ struct StaticMap::Impl {
     return ((k.x - b.x * kBlockEdge) * kBlockEdge + (k.y - b.y * kBlockEdge)) * kBlockEdge +
            (k.z - b.z * kBlockEdge);
   }
+  static int shardOf(const VoxelKey& block) { return ((block.x % kShards) + kShards) % kShards; }
 
-  Impl() { block_index.max_load_factor(kMaxLoadFactor); }
-  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
-  std::vector<Block> blocks;
-  std::vector<uint32_t> free_blocks;
-  std::vector<Region> slots;
-  // Per slot: points offered for a free cell but crowded out since the region last kept one; at
-  // full_after (at most 255) the region is full. A vector of its own: Region stays 32 bytes.
-  std::vector<uint8_t> crowded_in_row;
-  std::vector<uint32_t> free_slots;
-  size_t regions = 0;
+  // One stripe class: its regions and counters, written by one task at a time.
+  struct Shard {
+    Shard() { block_index.max_load_factor(kMaxLoadFactor); }
+    tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
+    std::vector<Block> blocks;
+    std::vector<uint32_t> free_blocks;
+    std::vector<Region> slots;
+    // Per slot: points offered for a free cell but crowded out since the region last kept one;
+    // at full_after (at most 255) the region is full. A vector of its own: Region stays 32 bytes.
+    std::vector<uint8_t> crowded_in_row;
+    std::vector<uint32_t> free_slots;
+    size_t regions = 0, points = 0;
+    size_t refused = 0, crowded_out = 0, full_out = 0;
+    std::vector<uint32_t> offered;       // this update: indices of the points in this shard
+    std::vector<Eigen::Vector3f> added;  // this update: the points kept, in order
+
+    uint32_t findBlock(const VoxelKey& b) const {
+      const auto it = block_index.find(b);
+      return it == block_index.end() ? kAbsent : it->second;
+    }
+    // A slot for a new region of key k in block b (made if need be, and then cached).
+    uint32_t newRegion(const RegionKey& k, const VoxelKey& b, uint32_t block, RegionCache& recent) {
+      uint32_t slot;
+      if (free_slots.empty()) {
+        slot = static_cast<uint32_t>(slots.size());
+        slots.emplace_back();
+        crowded_in_row.push_back(0);
+      } else {
+        slot = free_slots.back();
+        free_slots.pop_back();
+      }
+      if (block == kAbsent) {
+        if (free_blocks.empty()) {
+          block = static_cast<uint32_t>(blocks.size());
+          blocks.emplace_back();
+        } else {
+          block = free_blocks.back();
+          free_blocks.pop_back();
+        }
+        blocks[block].slots.fill(kAbsent);
+        blocks[block].regions = 0;
+        block_index.emplace(b, block);
+        recent.put(b, block);
+      }
+      blocks[block].slots[placeInBlock(k, b)] = slot;
+      ++blocks[block].regions;
+      ++regions;
+      return slot;
+    }
+    // Drops region k (if held) and returns whether it was; its block goes when it empties.
+    bool dropRegion(const RegionKey& k, const VoxelKey& b) {
+      const auto it = block_index.find(b);
+      if (it == block_index.end()) return false;
+      Block& block = blocks[it->second];
+      uint32_t& slot = block.slots[placeInBlock(k, b)];
+      if (slot == kAbsent) return false;
+      points -= slots[slot].points.size();
+      slots[slot] = Region{};
+      crowded_in_row[slot] = 0;
+      free_slots.push_back(slot);
+      slot = kAbsent;
+      --regions;
+      if (--block.regions == 0) {
+        free_blocks.push_back(it->second);
+        block_index.erase(it);
+      }
+      return true;
+    }
+    size_t memoryBytes() const {
+      // A robin_map bucket: the value and its distance from the ideal bucket, padded.
+      size_t bytes = block_index.bucket_count() * (sizeof(std::pair<VoxelKey, uint32_t>) + 4);
+      bytes += blocks.capacity() * sizeof(Block) + free_blocks.capacity() * sizeof(uint32_t);
+      bytes += slots.capacity() * sizeof(Region) + free_slots.capacity() * sizeof(uint32_t) +
+               crowded_in_row.capacity();
+      bytes += offered.capacity() * sizeof(uint32_t) + added.capacity() * sizeof(Eigen::Vector3f);
+      for (const Region& r : slots) bytes += pointsBytes(r.points);
+      return bytes;
+    }
+  };
+
+  Impl() = default;
+  std::array<Shard, kShards> shards;
   uint64_t version = 0;
-  size_t points = 0;
-  size_t refused = 0, crowded_out = 0, full_out = 0;
   uint32_t full_after = 0;
   int cells_per_edge = 4;
   double inverse_resolution = 20.0, inverse_region = 5.0;
   double spacing = 0.05;
   float spacing2 = 0.0025f;
   int window = 1;  // cells on each side a kept point within `spacing` can lie in
+  const std::vector<Eigen::Vector3d>* offered = nullptr;  // the points of the update under way
 
-  uint32_t findBlock(const VoxelKey& b) const {
-    const auto it = block_index.find(b);
-    return it == block_index.end() ? kAbsent : it->second;
+  size_t points() const {
+    size_t n = 0;
+    for (const Shard& s : shards) n += s.points;
+    return n;
   }
+
+  // The block of key b, through the pass's cache; any shard (the caller's, or one that stands
+  // still during the pass).
   uint32_t findBlock(const VoxelKey& b, RegionCache& recent) const {
     uint32_t block = recent.find(b);
     if (block == RegionCache::kNone) {
-      block = findBlock(b);
+      block = shards[shardOf(b)].findBlock(b);
       recent.put(b, block);
     }
     return block;
   }
-  // The slot of region k, or kAbsent.
-  uint32_t lookup(const RegionKey& k, RegionCache& recent) const {
+  const Region* regionAt(const RegionKey& k, RegionCache& recent) const {
     const VoxelKey b = blockKeyOf(k);
     const uint32_t block = findBlock(b, recent);
-    return block == kAbsent ? kAbsent : blocks[block].slots[placeInBlock(k, b)];
-  }
-
-  // Files a new region's slot under k, making its block if need be.
-  void fileRegion(const RegionKey& k, uint32_t slot, RegionCache& recent) {
-    const VoxelKey b = blockKeyOf(k);
-    uint32_t block = findBlock(b, recent);
-    if (block == kAbsent) {
-      if (free_blocks.empty()) {
-        block = static_cast<uint32_t>(blocks.size());
-        blocks.emplace_back();
-      } else {
-        block = free_blocks.back();
-        free_blocks.pop_back();
-      }
-      blocks[block].slots.fill(kAbsent);
-      blocks[block].regions = 0;
-      block_index.emplace(b, block);
-      recent.put(b, block);
-    }
-    blocks[block].slots[placeInBlock(k, b)] = slot;
-    ++blocks[block].regions;
-    ++regions;
-  }
-
-  // Drops region k (if held) and returns whether it was; its block goes when it empties.
-  bool dropRegion(const RegionKey& k) {
-    const VoxelKey b = blockKeyOf(k);
-    const auto it = block_index.find(b);
-    if (it == block_index.end()) return false;
-    Block& block = blocks[it->second];
-    uint32_t& slot = block.slots[placeInBlock(k, b)];
-    if (slot == kAbsent) return false;
-    points -= slots[slot].points.size();
-    slots[slot] = Region{};
-    crowded_in_row[slot] = 0;
-    free_slots.push_back(slot);
-    slot = kAbsent;
-    --regions;
-    if (--block.regions == 0) {
-      free_blocks.push_back(it->second);
-      block_index.erase(it);
-    }
-    return true;
-  }
-
-  // Every region with its slot, in no particular order.
-  std::vector<std::pair<RegionKey, uint32_t>> regionSlots() const {
-    std::vector<std::pair<RegionKey, uint32_t>> out;
-    out.reserve(regions);
-    for (const auto& [b, block] : block_index) {
-      const Block& blk = blocks[block];
-      for (int i = 0; i < kBlockRegions; ++i) {
-        if (blk.slots[i] == kAbsent) continue;
-        const int32_t dz = i % kBlockEdge, dy = (i / kBlockEdge) % kBlockEdge,
-                      dx = i / (kBlockEdge * kBlockEdge);
-        out.emplace_back(
-            RegionKey{b.x * kBlockEdge + dx, b.y * kBlockEdge + dy, b.z * kBlockEdge + dz},
-            blk.slots[i]);
-      }
-    }
-    return out;
+    if (block == kAbsent) return nullptr;
+    const Shard& s = shards[shardOf(b)];
+    const uint32_t slot = s.blocks[block].slots[placeInBlock(k, b)];
+    return slot == kAbsent ? nullptr : &s.slots[slot];
   }
 
   // Whether a kept point lies within `spacing` of p, whose cell has global coordinates g (region
-  // key * cells_per_edge + cell in the region) and whose own region is in `own_slot` (kAbsent if
-  // none). Only regions that hold an occupied cell within `window` cells of g are searched,
-  // point by point; the own region first, as it most often holds the point that crowds p out.
+  // key * cells_per_edge + cell in the region) and whose own region is `own` (null if none).
+  // Only regions that hold an occupied cell within `window` cells of g are searched, point by
+  // point; the own region first, as it most often holds the point that crowds p out.
   // 64-bit cell coordinates: a region key near the 2^30 limit of voxelKeyOf times 4 cells
   // would overflow 32 bits.
-  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g, uint32_t own_slot,
+  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g, const Region* own,
                RegionCache& recent) const {
     if (!(spacing > 0)) return false;
     const int64_t n = cells_per_edge;
@@ -237,8 +226,8 @@ struct StaticMap::Impl {
         if ((q - p).squaredNorm() < spacing2) return true;
       return false;
     };
-    const int64_t own[3] = {regionOfCell(g[0]), regionOfCell(g[1]), regionOfCell(g[2])};
-    if (own_slot != kAbsent && holdsNear(slots[own_slot], own[0], own[1], own[2])) return true;
+    const int64_t home[3] = {regionOfCell(g[0]), regionOfCell(g[1]), regionOfCell(g[2])};
+    if (own && holdsNear(*own, home[0], home[1], home[2])) return true;
     std::array<int64_t, 3> lo, hi;
     for (int a = 0; a < 3; ++a) {
       lo[a] = regionOfCell(g[a] - window);
@@ -247,13 +236,66 @@ struct StaticMap::Impl {
     for (int64_t rx = lo[0]; rx <= hi[0]; ++rx)
       for (int64_t ry = lo[1]; ry <= hi[1]; ++ry)
         for (int64_t rz = lo[2]; rz <= hi[2]; ++rz) {
-          if (rx == own[0] && ry == own[1] && rz == own[2]) continue;
+          if (rx == home[0] && ry == home[1] && rz == home[2]) continue;
           const RegionKey key{static_cast<int32_t>(rx), static_cast<int32_t>(ry),
                               static_cast<int32_t>(rz)};
-          const uint32_t slot = lookup(key, recent);
-          if (slot != kAbsent && holdsNear(slots[slot], rx, ry, rz)) return true;
+          const Region* r = regionAt(key, recent);
+          if (r && holdsNear(*r, rx, ry, rz)) return true;
         }
     return false;
+  }
+
+  // Offers shard s its points of this update, in input order. With a cap, the map's total is
+  // checked point by point (only while no other shard is being filled).
+  void fill(int s, std::optional<size_t> cap) {
+    Shard& shard = shards[s];
+    const int n = cells_per_edge;
+    RegionCache recent;  // made after the removals: every block it learns stays valid
+    for (const uint32_t i : shard.offered) {
+      const Eigen::Vector3f f = (*offered)[i].cast<float>();
+      const std::optional<RegionKey> key_of = regionOf(f, inverse_region);
+      if (!key_of) continue;
+      const RegionKey& k = *key_of;
+      const VoxelKey b = blockKeyOf(k);
+      const uint32_t block = findBlock(b, recent);
+      uint32_t slot = block == kAbsent ? kAbsent : shard.blocks[block].slots[placeInBlock(k, b)];
+      // The cell within the region, from the same float point the replica sees.
+      const Eigen::Vector3d local =
+          f.cast<double>() * inverse_resolution - Eigen::Vector3d(k.x, k.y, k.z) * double(n);
+      const int32_t key[3] = {k.x, k.y, k.z};
+      std::array<int64_t, 3> g;
+      int bit = 0;
+      for (int a = 0; a < 3; ++a) {
+        const int c = std::clamp(static_cast<int>(std::floor(local(a))), 0, n - 1);
+        bit = bit * n + c;
+        g[a] = int64_t{key[a]} * n + c;
+      }
+      const uint64_t cell = uint64_t{1} << bit;
+      if (slot != kAbsent) {
+        if (shard.slots[slot].cells & cell) continue;
+        if (full_after > 0 && shard.crowded_in_row[slot] >= full_after) {
+          ++shard.full_out;
+          continue;
+        }
+      }
+      if (crowded(f, g, slot == kAbsent ? nullptr : &shard.slots[slot], recent)) {
+        ++shard.crowded_out;
+        if (slot != kAbsent && full_after > 0 && ++shard.crowded_in_row[slot] == full_after)
+          shard.slots[slot].points.shrink_to_fit();  // full: it keeps what it holds
+        continue;
+      }
+      if (cap && points() >= *cap) {
+        ++shard.refused;  // at the cap no region is made either: memory stays bounded
+        continue;
+      }
+      if (slot == kAbsent) slot = shard.newRegion(k, b, block, recent);  // only for a kept point
+      Region& region = shard.slots[slot];
+      shard.crowded_in_row[slot] = 0;
+      region.cells |= cell;
+      region.points.push_back(f);
+      ++shard.points;
+      shard.added.push_back(f);
+    }
   }
 };
 
@@ -295,173 +337,87 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
   for (const Eigen::Vector3d& p : dynamic_points) {
     const std::optional<RegionKey> k = regionOf(p.cast<float>(), m.inverse_region);
     if (!k) continue;
-    if (!m.dropRegion(*k)) continue;
-    delta.removed.push_back(*k);
+    const VoxelKey b = Impl::blockKeyOf(*k);
+    if (m.shards[Impl::shardOf(b)].dropRegion(*k, b)) delta.removed.push_back(*k);
   }
-  const int n = m.cells_per_edge;
-  RegionCache recent;  // made after the removals: every block it learns stays valid
-  for (const Eigen::Vector3d& p : static_points) {
-    const Eigen::Vector3f f = p.cast<float>();
-    const std::optional<RegionKey> k = regionOf(f, m.inverse_region);
-    if (!k) continue;
-    uint32_t slot = m.lookup(*k, recent);
-    // The cell within the region, from the same float point the replica sees.
-    const Eigen::Vector3d local =
-        f.cast<double>() * m.inverse_resolution - Eigen::Vector3d(k->x, k->y, k->z) * double(n);
-    const int32_t key[3] = {k->x, k->y, k->z};
-    std::array<int64_t, 3> g;
-    int bit = 0;
-    for (int a = 0; a < 3; ++a) {
-      const int c = std::clamp(static_cast<int>(std::floor(local(a))), 0, n - 1);
-      bit = bit * n + c;
-      g[a] = int64_t{key[a]} * n + c;
-    }
-    const uint64_t cell = uint64_t{1} << bit;
-    if (slot != Impl::kAbsent) {
-      if (m.slots[slot].cells & cell) continue;
-      if (m.full_after > 0 && m.crowded_in_row[slot] >= m.full_after) {
-        ++m.full_out;
-        continue;
-      }
-    }
-    if (m.crowded(f, g, slot, recent)) {
-      ++m.crowded_out;
-      if (slot != Impl::kAbsent && m.full_after > 0 && ++m.crowded_in_row[slot] == m.full_after)
-        m.slots[slot].points.shrink_to_fit();  // full: it keeps what it holds
-      continue;
-    }
-    if (m.points >= config_.max_points) {
-      ++m.refused;  // at the cap no region is made either: memory stays bounded
-      continue;
-    }
-    if (slot == Impl::kAbsent) {  // made only for a point it keeps
-      if (m.free_slots.empty()) {
-        slot = static_cast<uint32_t>(m.slots.size());
-        m.slots.emplace_back();
-        m.crowded_in_row.push_back(0);
-      } else {
-        slot = m.free_slots.back();
-        m.free_slots.pop_back();
-      }
-      m.fileRegion(*k, slot, recent);
-    }
-    Impl::Region& region = m.slots[slot];
-    m.crowded_in_row[slot] = 0;
-    region.cells |= cell;
-    region.points.push_back(f);
-    ++m.points;
-    delta.added.push_back(f);
+  for (Impl::Shard& s : m.shards) {
+    s.offered.clear();
+    s.added.clear();
   }
+  // Each point to the shard of its stripe, from its region's x key alone (as regionOf has it;
+  // fill() drops the points regionOf refuses).
+  constexpr double kKeyLimit = 1073741824.0;  // 2^30, as voxelKeyOf
+  for (size_t i = 0; i < static_points.size(); ++i) {
+    const double x =
+        std::floor(double(static_cast<float>(static_points[i].x())) * m.inverse_region);
+    if (!(std::abs(x) < kKeyLimit)) continue;
+    const int32_t block_x = Impl::blockOf(static_cast<int32_t>(x));
+    m.shards[Impl::shardOf(VoxelKey{block_x, 0, 0})].offered.push_back(static_cast<uint32_t>(i));
+  }
+  m.offered = &static_points;
+  // Where the cap may bind, the shards are filled one after the other, checking the total; the
+  // order is the same, and so is the map while the cap is not reached.
+  if (m.points() + static_points.size() > config_.max_points) {
+    for (int s : {0, 2, 1, 3}) m.fill(s, config_.max_points);
+  } else {
+    for (int s : {0, 1})
+      tbb::parallel_invoke([&] { m.fill(s, std::nullopt); }, [&] { m.fill(s + 2, std::nullopt); });
+  }
+  m.offered = nullptr;
+  size_t added = 0;
+  for (const Impl::Shard& s : m.shards) added += s.added.size();
+  delta.added.reserve(added);
+  for (int s : {0, 2, 1, 3})
+    delta.added.insert(delta.added.end(), m.shards[s].added.begin(), m.shards[s].added.end());
   return delta;
 }
 
 MapSnapshot StaticMap::snapshot() const {
   const Impl& m = *impl_;
-  return snapshotOf(m.regionSlots(), m.points, m.version, config_.resolution, config_.removal_voxel,
-                    [&](uint32_t slot, std::vector<Eigen::Vector3f>& out) {
-                      const std::vector<Eigen::Vector3f>& pts = m.slots[slot].points;
-                      out.insert(out.end(), pts.begin(), pts.end());
+  std::vector<std::pair<RegionKey, const Impl::Region*>> regions;
+  for (const Impl::Shard& s : m.shards) {
+    for (const auto& [b, block] : s.block_index) {
+      const Impl::Block& blk = s.blocks[block];
+      for (int i = 0; i < Impl::kBlockRegions; ++i) {
+        if (blk.slots[i] == Impl::kAbsent) continue;
+        const int32_t e = Impl::kBlockEdge;
+        regions.emplace_back(
+            RegionKey{b.x * e + i / (e * e), b.y * e + (i / e) % e, b.z * e + i % e},
+            &s.slots[blk.slots[i]]);
+      }
+    }
+  }
+  return snapshotOf(std::move(regions), m.points(), m.version, config_.resolution,
+                    config_.removal_voxel,
+                    [](const Impl::Region* r, std::vector<Eigen::Vector3f>& out) {
+                      out.insert(out.end(), r->points.begin(), r->points.end());
                     });
 }
+
 uint64_t StaticMap::version() const { return impl_->version; }
-size_t StaticMap::size() const { return impl_->points; }
-size_t StaticMap::refusedPoints() const { return impl_->refused; }
-size_t StaticMap::crowdedPoints() const { return impl_->crowded_out; }
-size_t StaticMap::fullRegionPoints() const { return impl_->full_out; }
+size_t StaticMap::size() const { return impl_->points(); }
+
+size_t StaticMap::refusedPoints() const {
+  size_t n = 0;
+  for (const Impl::Shard& s : impl_->shards) n += s.refused;
+  return n;
+}
+size_t StaticMap::crowdedPoints() const {
+  size_t n = 0;
+  for (const Impl::Shard& s : impl_->shards) n += s.crowded_out;
+  return n;
+}
+size_t StaticMap::fullRegionPoints() const {
+  size_t n = 0;
+  for (const Impl::Shard& s : impl_->shards) n += s.full_out;
+  return n;
+}
 
 size_t StaticMap::memoryBytes() const {
   const Impl& m = *impl_;
-  // A robin_map bucket: the value and its distance from the ideal bucket, padded.
-  size_t bytes = m.block_index.bucket_count() * (sizeof(std::pair<VoxelKey, uint32_t>) + 4);
-  bytes += m.blocks.capacity() * sizeof(Impl::Block) + m.free_blocks.capacity() * sizeof(uint32_t);
-  bytes += m.slots.capacity() * sizeof(Impl::Region) + m.free_slots.capacity() * sizeof(uint32_t) +
-           m.crowded_in_row.capacity();
-  for (const Impl::Region& r : m.slots) bytes += pointsBytes(r.points);
+  size_t bytes = 0;
+  for (const Impl::Shard& s : m.shards) bytes += s.memoryBytes();
   return bytes;
-}
-
-// The replica holds each region's points as a list in one pool (PointLists): it needs no cell
-// mask and no spacing search, only to append, to drop a region and to list it in order.
-struct StaticMapReplica::Impl {
-  Impl() { regions.max_load_factor(kMaxLoadFactor); }
-  tsl::robin_map<RegionKey, PointLists::List, RegionKeyHash> regions;
-  PointLists pool;
-  uint64_t version = 0;
-  double resolution = 0, removal_voxel = 0;
-  size_t points = 0;
-};
-
-StaticMapReplica::StaticMapReplica() : impl_(std::make_unique<Impl>()) {}
-StaticMapReplica::~StaticMapReplica() = default;
-
-void StaticMapReplica::reset(const MapSnapshot& snapshot) {
-  if (!(snapshot.removal_voxel > 0))
-    throw std::runtime_error("StaticMapReplica: snapshot without a removal voxel size");
-  const double inverse = 1.0 / snapshot.removal_voxel;
-  for (const Eigen::Vector3f& p : snapshot.points)
-    if (!regionOf(p, inverse))
-      throw std::runtime_error("StaticMapReplica: non-finite point in the snapshot");
-  // Validated: now replace (the old map's memory goes before the new one is built).
-  Impl& m = *impl_;
-  m.regions = {};
-  m.regions.max_load_factor(kMaxLoadFactor);
-  m.pool.reset();
-  m.version = snapshot.version;
-  m.resolution = snapshot.resolution;
-  m.removal_voxel = snapshot.removal_voxel;
-  m.points = snapshot.points.size();
-  for (const Eigen::Vector3f& p : snapshot.points)
-    m.pool.append(m.regions[*regionOf(p, inverse)], p);
-}
-
-void StaticMapReplica::apply(const MapDelta& delta) {
-  Impl& m = *impl_;
-  if (delta.version != m.version + 1)
-    throw std::runtime_error("StaticMapReplica: delta version " + std::to_string(delta.version) +
-                             " does not follow " + std::to_string(m.version) +
-                             " (a delta was lost: start again from a snapshot)");
-  if (!(delta.removal_voxel > 0) || (m.removal_voxel > 0 && delta.removal_voxel != m.removal_voxel))
-    throw std::runtime_error("StaticMapReplica: delta removal voxel " +
-                             std::to_string(delta.removal_voxel) + " differs from the map's " +
-                             std::to_string(m.removal_voxel));
-  const double inverse = 1.0 / delta.removal_voxel;
-  std::vector<std::pair<RegionKey, Eigen::Vector3f>> adds;
-  adds.reserve(delta.added.size());
-  for (const Eigen::Vector3f& p : delta.added) {
-    const std::optional<RegionKey> k = regionOf(p, inverse);
-    if (!k) throw std::runtime_error("StaticMapReplica: non-finite point in a delta");
-    adds.emplace_back(*k, p);
-  }
-  // Validated: now change.
-  m.removal_voxel = delta.removal_voxel;
-  m.resolution = delta.resolution;
-  for (const RegionKey& k : delta.removed) {
-    const auto it = m.regions.find(k);
-    if (it == m.regions.end()) continue;
-    m.points -= m.pool.clear(it.value());
-    m.regions.erase(it);
-  }
-  for (const auto& [k, p] : adds) m.pool.append(m.regions[k], p);
-  m.points += adds.size();
-  m.version = delta.version;
-}
-
-MapSnapshot StaticMapReplica::snapshot() const {
-  const Impl& m = *impl_;
-  return snapshotOf(
-      std::vector<std::pair<RegionKey, PointLists::List>>(m.regions.begin(), m.regions.end()),
-      m.points, m.version, m.resolution, m.removal_voxel,
-      [&](const PointLists::List& list, std::vector<Eigen::Vector3f>& out) {
-        m.pool.forEach(list, [&](const Eigen::Vector3f& p) { out.push_back(p); });
-      });
-}
-uint64_t StaticMapReplica::version() const { return impl_->version; }
-size_t StaticMapReplica::size() const { return impl_->points; }
-
-size_t StaticMapReplica::memoryBytes() const {
-  const Impl& m = *impl_;
-  return m.regions.bucket_count() * (sizeof(std::pair<RegionKey, PointLists::List>) + 4) +
-         m.pool.memoryBytes();
 }
 
 }  // namespace stlio

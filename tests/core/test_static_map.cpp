@@ -9,6 +9,8 @@
 
 #include "stlio/core/static_map.hpp"
 
+#include <tbb/task_arena.h>
+
 #include "static_mapping_test_helpers.hpp"
 
 using namespace stlio;
@@ -221,7 +223,13 @@ TEST_CASE("static map: one point per cell, the first seen, when a scan returns t
         scan.emplace_back(0.2 * x + 0.01 + 0.06 * pass, 0.2 * y + 0.01, 0.01);
   const MapDelta d = map.update(scan, {});
   REQUIRE(d.added.size() == scan.size());  // the second pass lands in the next cell along x
-  for (size_t i = 0; i < scan.size(); ++i) CHECK(d.added[i] == scan[i].cast<float>());
+  // In input order within each stripe of 0.8 m along x, the stripes by shard: 0, 2, 1, 3.
+  std::vector<Vector3d> in_fill_order;
+  for (int shard : {0, 2, 1, 3})
+    for (const Vector3d& p : scan)
+      if (static_cast<int>(std::floor(p.x() / 0.8)) % 4 == shard) in_fill_order.push_back(p);
+  REQUIRE(in_fill_order.size() == scan.size());
+  for (size_t i = 0; i < scan.size(); ++i) CHECK(d.added[i] == in_fill_order[i].cast<float>());
   std::vector<Vector3d> again;
   for (const Vector3d& p : scan) again.push_back(p + Vector3d(0.001, 0.001, 0.001));
   CHECK(map.update(again, {}).added.empty());
@@ -403,26 +411,30 @@ TEST_CASE("static map: the spacing search is well defined far from the origin") 
   CHECK(map.update({Vector3d(2.1e8, -2.1e8, 5)}, {}).added.empty());
 }
 
-TEST_CASE("static map: spacing and removals work across the index's blocks, at negative keys too") {
-  // The map indexes its 0.2 m regions in blocks of 4 x 4 x 4 (0.8 m): x = -0.799 lies in region
-  // -4 (block -1), x = -0.801 in region -5 (block -2), x = 0.801 in region 4 (block 1).
+TEST_CASE("static map: spacing and removals work across the index's blocks and stripes") {
+  // The map indexes its 0.2 m regions in blocks of 4 x 4 x 4 (0.8 m), and fills the blocks'
+  // stripes along x in the order of their shard (stripe mod 4): 0, 2, 1, 3. x = 0.799 lies in
+  // region 3 (block 0, shard 0), 0.801 in region 4 (block 1, shard 1); -0.799 in region -4
+  // (block -1, shard 3), -0.801 in region -5 (block -2, shard 2).
   StaticMap map;
   StaticMapReplica replica;
   MapDelta d = map.update({Vector3d(-0.799, -0.799, -0.799), Vector3d(-0.801, -0.801, -0.801),
-                           Vector3d(0.799, 0.01, 0.01), Vector3d(0.801, 0.01, 0.01)},
+                           Vector3d(0.801, 0.01, 0.01), Vector3d(0.799, 0.01, 0.01)},
                           {});
-  REQUIRE(d.added.size() == 2);  // each second point lies 0.0035 / 0.002 m from a kept one
-  CHECK(d.added[0] == Eigen::Vector3f(-0.799f, -0.799f, -0.799f));
-  CHECK(d.added[1] == Eigen::Vector3f(0.799f, 0.01f, 0.01f));
+  // Each pair lies 0.0035 / 0.002 m apart: the point of the shard filled first is kept.
+  REQUIRE(d.added.size() == 2);
+  CHECK(d.added[0] == Eigen::Vector3f(0.799f, 0.01f, 0.01f));
+  CHECK(d.added[1] == Eigen::Vector3f(-0.801f, -0.801f, -0.801f));
   CHECK(map.crowdedPoints() == 2);
   replica.apply(d);
-  // Clearing the only region of block -1 frees the block; its neighbour in block -2 then keeps a
-  // point, and a point in the freed block's space is kept again.
-  d = map.update({Vector3d(-0.801, -0.801, -0.801), Vector3d(-0.75, -0.75, -0.75)},
-                 {Vector3d(-0.7, -0.7, -0.7)});
+  // Clearing the only region of block -2 frees the block; its neighbour in block -1 then keeps
+  // a point, and a point in the freed block's space is kept again.
+  d = map.update({Vector3d(-0.799, -0.799, -0.799), Vector3d(-0.85, -0.85, -0.85)},
+                 {Vector3d(-0.9, -0.9, -0.9)});
   REQUIRE(d.removed.size() == 1);
-  CHECK(d.removed[0] == RegionKey{-4, -4, -4});
+  CHECK(d.removed[0] == RegionKey{-5, -5, -5});
   REQUIRE(d.added.size() == 2);
+  CHECK(d.added[0] == Eigen::Vector3f(-0.85f, -0.85f, -0.85f));  // shard 2 before shard 3
   CHECK(map.size() == 3);
   replica.apply(d);
   requireSameSnapshot(replica.snapshot(), map.snapshot());
@@ -430,4 +442,18 @@ TEST_CASE("static map: spacing and removals work across the index's blocks, at n
   d = map.update({}, {Vector3d(-3.3, 5.1, -0.1)});
   CHECK(d.removed.empty());
   CHECK(map.size() == 3);
+}
+
+TEST_CASE("static map: the points of an update are filled the same on one thread as on two") {
+  const Scans scans = randomScans(12, 21);
+  StaticMap two, one;
+  tbb::task_arena single(1);
+  for (size_t k = 0; k < scans.statics.size(); ++k) {
+    const MapDelta a = two.update(scans.statics[k], scans.dynamics[k]);
+    MapDelta b;
+    single.execute([&] { b = one.update(scans.statics[k], scans.dynamics[k]); });
+    REQUIRE(a.added == b.added);
+    REQUIRE(a.removed.size() == b.removed.size());
+  }
+  requireSameSnapshot(two.snapshot(), one.snapshot());
 }
