@@ -7,41 +7,43 @@
 namespace stlio {
 namespace {
 
-// Cholesky factor of a symmetric 4x4 matrix, written out: Eigen's pivoting LDLT spends most of
-// its time on the generality this hot path (one call or two per point and iteration) never needs.
-// False unless the matrix is positive definite (every pivot > 0).
-struct Cholesky4 {
-  double l[4][4] = {};
-  double inverse_diagonal[4] = {};
+// LDL^T factors of a symmetric 4x4 matrix, written out and without square roots: Eigen's
+// pivoting LDLT spends most of its time on the generality this hot path (one call or two per
+// point and iteration) never needs. False unless the matrix is positive definite (every pivot
+// > 0).
+struct Ldlt4 {
+  double l[4][4] = {};  // unit lower triangle, below the diagonal
+  double inverse_d[4] = {};
 
   bool factor(const Eigen::Matrix4d& a) {
+    double d[4];
     for (int j = 0; j < 4; ++j) {
-      double d = a(j, j);
-      for (int k = 0; k < j; ++k) d -= l[j][k] * l[j][k];
-      if (!(d > 0)) return false;  // also NaN
-      l[j][j] = std::sqrt(d);
-      inverse_diagonal[j] = 1.0 / l[j][j];
+      double dj = a(j, j);
+      for (int k = 0; k < j; ++k) dj -= l[j][k] * l[j][k] * d[k];
+      if (!(dj > 0)) return false;  // also NaN
+      d[j] = dj;
+      inverse_d[j] = 1.0 / dj;
       for (int i = j + 1; i < 4; ++i) {
         double s = a(i, j);
-        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-        l[i][j] = s * inverse_diagonal[j];
+        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k] * d[k];
+        l[i][j] = s * inverse_d[j];
       }
     }
     return true;
   }
 
-  Eigen::Vector4d solve(const Eigen::Vector4d& b) const {  // (L L^T)^-1 b
+  Eigen::Vector4d solve(const Eigen::Vector4d& b) const {  // (L D L^T)^-1 b
     double y[4];
     for (int i = 0; i < 4; ++i) {
       double s = b(i);
       for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
-      y[i] = s * inverse_diagonal[i];
+      y[i] = s;
     }
     Eigen::Vector4d x;
     for (int i = 3; i >= 0; --i) {
-      double s = y[i];
+      double s = y[i] * inverse_d[i];
       for (int k = i + 1; k < 4; ++k) s -= l[k][i] * x(k);
-      x(i) = s * inverse_diagonal[i];
+      x(i) = s;
     }
     return x;
   }
@@ -54,14 +56,19 @@ struct Cholesky4 {
 bool smallestEigenpair(const Eigen::Matrix4d& c, Eigen::Vector4d* vector, double* value) {
   const double scale = c.trace();
   if (!(scale > 0)) return false;
-  Cholesky4 factor;
+  Ldlt4 factor;
   if (!factor.factor(c)) return false;
+  // Each step scales x by at most 1 / l: normalised every third step, it stays far from overflow
+  // for any l the factorisation accepts (and a non-finite x fails the residual test below).
   Eigen::Vector4d x(0.5, 0.5, 0.5, 0.5);
-  for (int k = 0; k < 6; ++k) x = factor.solve(x).normalized();
+  for (int k = 1; k <= 6; ++k) {
+    x = factor.solve(x);
+    if (k % 3 == 0) x.normalize();
+  }
   const double l = x.dot(c * x);
   const double tol = 1e-9 * scale;
-  if ((c * x - l * x).norm() > 1e-8 * scale) return false;
-  Cholesky4 shifted;
+  if (!((c * x - l * x).norm() <= 1e-8 * scale)) return false;
+  Ldlt4 shifted;
   if (!shifted.factor(c - (l - tol) * Eigen::Matrix4d::Identity())) return false;
   *vector = x;
   *value = l;
