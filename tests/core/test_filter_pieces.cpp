@@ -1,5 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <map>
+#include <random>
+#include <tuple>
+
 #include "stlio/core/filter_state.hpp"
 #include "stlio/core/voxel_downsample.hpp"
 
@@ -34,4 +39,57 @@ TEST_CASE("voxel downsampling keeps one real point per voxel and maps every inpu
   CHECK(d.kept[1] == 2);
   CHECK(d.kept[2] == 3);
   CHECK(d.represented_by == std::vector<int32_t>{0, 0, 1, 2, 0, -1});
+}
+
+TEST_CASE(
+    "voxel downsampling of a large cloud (two parts at once) equals one pass in input order") {
+  // A reference pass, written plainly: the nearest point to each voxel's centre (ties: the
+  // earlier), voxels numbered in first-seen order.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 30000; ++i) {
+    if (i % 97 == 0) {
+      pts.emplace_back(std::nan(""), 0, 0);
+    } else if (i % 5 == 0 && i > 20000) {
+      pts.push_back(pts[static_cast<size_t>(i) - 15000]);  // a tie across the two parts
+    } else {
+      pts.emplace_back(u(rng), u(rng), 0.3 * u(rng));
+    }
+  }
+  std::vector<uint8_t> mask(pts.size(), 1);
+  for (size_t i = 0; i < mask.size(); i += 7) mask[i] = 0;
+  const double voxel = 0.4;
+  struct Ref {
+    uint32_t slot;
+    double d2;
+  };
+  std::map<std::tuple<int, int, int>, Ref> cells;
+  std::vector<uint32_t> kept;
+  std::vector<int32_t> by(pts.size(), -1);
+  for (uint32_t i = 0; i < pts.size(); ++i) {
+    if (!mask[i] || !pts[i].allFinite()) continue;
+    const Eigen::Vector3d c = (pts[i] * (1.0 / voxel)).array().floor();  // as voxelKeyOf
+    const auto key = std::make_tuple(int(c.x()), int(c.y()), int(c.z()));
+    const double d2 = (pts[i] - (c.array() + 0.5).matrix() * voxel).squaredNorm();
+    auto it = cells.find(key);
+    if (it == cells.end()) {
+      cells[key] = Ref{uint32_t(kept.size()), d2};
+      by[i] = int32_t(kept.size());
+      kept.push_back(i);
+      continue;
+    }
+    by[i] = int32_t(it->second.slot);
+    if (d2 < it->second.d2) {
+      it->second.d2 = d2;
+      kept[it->second.slot] = i;
+    }
+  }
+  VoxelDownsampler ds;
+  for (int round = 0; round < 2; ++round) {  // the second reuses the tables
+    const Downsampled d = ds.run(pts, voxel, &mask);
+    REQUIRE(d.kept == kept);
+    REQUIRE(d.represented_by == by);
+  }
+  REQUIRE(kept.size() > 1000);
 }
