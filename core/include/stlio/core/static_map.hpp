@@ -68,6 +68,8 @@ class StaticMap {
 
   // One scan: clears the regions of `dynamic_points`, then adds `static_points` (world frame).
   // Non-finite points are skipped. Returns what changed, version incremented even when nothing did.
+  // Uses two TBB tasks: the map is filled in stripes along x, two at a time (static_map.cpp), so
+  // "first seen" is input order within a stripe; the result does not depend on the thread count.
   MapDelta update(const std::vector<Eigen::Vector3d>& static_points,
                   const std::vector<Eigen::Vector3d>& dynamic_points);
 
