@@ -1,14 +1,10 @@
 #include "scan_consensus.hpp"
 
-#include <tsl/robin_map.h>
-
-#include "voxel_key.hpp"
-
 namespace stlio {
 
 void ScanConsensus::build(const std::vector<Eigen::Vector3d>& points, double cell) {
-  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> index;
-  index.reserve(points.size());
+  auto& index = cell_index_;
+  index.clear();  // keeps the buckets
   const double inv = 1.0 / cell;
   cell_of_.assign(points.size(), UINT32_MAX);
   for (size_t i = 0; i < points.size(); ++i) {
@@ -18,8 +14,8 @@ void ScanConsensus::build(const std::vector<Eigen::Vector3d>& points, double cel
   }
   // A point's surroundings depend only on the cell its shifted position falls in, which several
   // points share: each such block is looked up once.
-  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
-  block_index.reserve(points.size());
+  auto& block_index = block_index_;
+  block_index.clear();
   blocks_.clear();
   block_of_.assign(points.size(), UINT32_MAX);
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * cell);

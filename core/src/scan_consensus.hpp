@@ -3,12 +3,15 @@
 // moving is taken as moving too. The spatio-temporal normal cannot see motion along a surface
 // (the flank of a walker beside the sensor, the side of an overtaking car: the aperture problem),
 // but those surfaces sit on objects whose other parts it does see moving.
+#include <tsl/robin_map.h>
+
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <vector>
 
 #include "stlio/core/stability_classifier.hpp"
+#include "voxel_key.hpp"
 
 namespace stlio {
 
@@ -27,6 +30,9 @@ class ScanConsensus {
   std::vector<uint32_t> block_of_;              // per point: its block, UINT32_MAX for none
   std::vector<std::array<int32_t, 8>> blocks_;  // per block: cell indices, -1 for none
   std::vector<uint32_t> total_, unstable_;      // per cell
+  // build()'s scratch, kept so that every scan reuses the buckets of the last: cell key -> cell,
+  // block key -> block.
+  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> cell_index_, block_index_;
 };
 
 }  // namespace stlio

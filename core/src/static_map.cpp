@@ -27,6 +27,13 @@ using RegionCache = RecentKeys<>;
 // A heap block's bookkeeping (glibc: 8 bytes, rounded up to 16).
 constexpr size_t kHeapBlockOverhead = 16;
 
+// floor(v / n) for n > 0 (integer division truncates towards zero). |v| stays far below the
+// type's limit (keys within 2^30, cells 4 times that), so -v cannot overflow.
+template <class Int>
+Int floorDiv(Int v, Int n) {
+  return v >= 0 ? v / n : -((-v - 1) / n) - 1;
+}
+
 size_t pointsBytes(const std::vector<Eigen::Vector3f>& points) {
   return points.capacity() == 0 ? 0
                                 : points.capacity() * sizeof(Eigen::Vector3f) + kHeapBlockOverhead;
@@ -59,6 +66,8 @@ struct StaticMap::Impl {
   static constexpr int32_t kBlockEdge = 4;  // regions per block edge
   static constexpr int kBlockRegions = kBlockEdge * kBlockEdge * kBlockEdge;
   static constexpr int kShards = 4;
+  // Shards 0 and 2 are filled at once, then 1 and 3; their points are listed in this order.
+  static constexpr std::array<int, kShards> kFillOrder = {0, 2, 1, 3};
   // A slot for "no region", in blocks and in the lookup cache (which remembers absences too: a
   // block created later in the same pass is put into the cache, replacing it).
   static constexpr uint32_t kAbsent = RegionCache::kNone - 1;
@@ -67,11 +76,8 @@ struct StaticMap::Impl {
     uint32_t regions = 0;
   };
 
-  // Region key -> its block's key and its place in the block. Keys stay within +-2^30
-  // (voxelKeyOf), so -v cannot overflow.
-  static int32_t blockOf(int32_t v) {
-    return v >= 0 ? v / kBlockEdge : -((-v - 1) / kBlockEdge) - 1;
-  }
+  // Region key -> its block's key and its place in the block.
+  static int32_t blockOf(int32_t v) { return floorDiv(v, kBlockEdge); }
   static VoxelKey blockKeyOf(const RegionKey& k) {
     return VoxelKey{blockOf(k.x), blockOf(k.y), blockOf(k.z)};
   }
@@ -161,7 +167,6 @@ struct StaticMap::Impl {
     }
   };
 
-  Impl() = default;
   std::array<Shard, kShards> shards;
   uint64_t version = 0;
   uint32_t full_after = 0;
@@ -172,11 +177,13 @@ struct StaticMap::Impl {
   int window = 1;  // cells on each side a kept point within `spacing` can lie in
   const std::vector<Eigen::Vector3d>* offered = nullptr;  // the points of the update under way
 
-  size_t points() const {
+  // A count summed over the shards.
+  size_t total(size_t Shard::*count) const {
     size_t n = 0;
-    for (const Shard& s : shards) n += s.points;
+    for (const Shard& s : shards) n += s.*count;
     return n;
   }
+  size_t points() const { return total(&Shard::points); }
 
   // The block of key b, through the pass's cache; any shard (the caller's, or one that stands
   // still during the pass).
@@ -207,7 +214,7 @@ struct StaticMap::Impl {
                RegionCache& recent) const {
     if (!(spacing > 0)) return false;
     const int64_t n = cells_per_edge;
-    const auto regionOfCell = [n](int64_t c) { return c >= 0 ? c / n : -((-c - 1) / n) - 1; };
+    const auto regionOfCell = [n](int64_t c) { return floorDiv(c, n); };
     // Whether region r, at region coordinates (rx, ry, rz), holds a point within spacing of p.
     const auto holdsNear = [&](const Region& r, int64_t rx, int64_t ry, int64_t rz) {
       // The window's cells inside this region, as a mask of its cell bits.
@@ -346,11 +353,10 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
   }
   // Each point to the shard of its stripe, from its region's x key alone (as regionOf has it;
   // fill() drops the points regionOf refuses).
-  constexpr double kKeyLimit = 1073741824.0;  // 2^30, as voxelKeyOf
   for (size_t i = 0; i < static_points.size(); ++i) {
     const double x =
         std::floor(double(static_cast<float>(static_points[i].x())) * m.inverse_region);
-    if (!(std::abs(x) < kKeyLimit)) continue;
+    if (!(std::abs(x) < kVoxelKeyLimit)) continue;
     const int32_t block_x = Impl::blockOf(static_cast<int32_t>(x));
     m.shards[Impl::shardOf(VoxelKey{block_x, 0, 0})].offered.push_back(static_cast<uint32_t>(i));
   }
@@ -358,16 +364,17 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
   // Where the cap may bind, the shards are filled one after the other, checking the total; the
   // order is the same, and so is the map while the cap is not reached.
   if (m.points() + static_points.size() > config_.max_points) {
-    for (int s : {0, 2, 1, 3}) m.fill(s, config_.max_points);
+    for (int s : Impl::kFillOrder) m.fill(s, config_.max_points);
   } else {
-    for (int s : {0, 1})
-      tbb::parallel_invoke([&] { m.fill(s, std::nullopt); }, [&] { m.fill(s + 2, std::nullopt); });
+    for (int pair = 0; pair < Impl::kShards; pair += 2)
+      tbb::parallel_invoke([&] { m.fill(Impl::kFillOrder[pair], std::nullopt); },
+                           [&] { m.fill(Impl::kFillOrder[pair + 1], std::nullopt); });
   }
   m.offered = nullptr;
   size_t added = 0;
   for (const Impl::Shard& s : m.shards) added += s.added.size();
   delta.added.reserve(added);
-  for (int s : {0, 2, 1, 3})
+  for (int s : Impl::kFillOrder)
     delta.added.insert(delta.added.end(), m.shards[s].added.begin(), m.shards[s].added.end());
   return delta;
 }
@@ -375,6 +382,7 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
 MapSnapshot StaticMap::snapshot() const {
   const Impl& m = *impl_;
   std::vector<std::pair<RegionKey, const Impl::Region*>> regions;
+  regions.reserve(m.total(&Impl::Shard::regions));
   for (const Impl::Shard& s : m.shards) {
     for (const auto& [b, block] : s.block_index) {
       const Impl::Block& blk = s.blocks[block];
@@ -397,21 +405,9 @@ MapSnapshot StaticMap::snapshot() const {
 uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points(); }
 
-size_t StaticMap::refusedPoints() const {
-  size_t n = 0;
-  for (const Impl::Shard& s : impl_->shards) n += s.refused;
-  return n;
-}
-size_t StaticMap::crowdedPoints() const {
-  size_t n = 0;
-  for (const Impl::Shard& s : impl_->shards) n += s.crowded_out;
-  return n;
-}
-size_t StaticMap::fullRegionPoints() const {
-  size_t n = 0;
-  for (const Impl::Shard& s : impl_->shards) n += s.full_out;
-  return n;
-}
+size_t StaticMap::refusedPoints() const { return impl_->total(&Impl::Shard::refused); }
+size_t StaticMap::crowdedPoints() const { return impl_->total(&Impl::Shard::crowded_out); }
+size_t StaticMap::fullRegionPoints() const { return impl_->total(&Impl::Shard::full_out); }
 
 size_t StaticMap::memoryBytes() const {
   const Impl& m = *impl_;

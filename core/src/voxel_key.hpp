@@ -31,12 +31,13 @@ struct VoxelKeyHash {
 
 // The voxel holding p: floor(p / size). std::nullopt for non-finite points and for coordinates
 // beyond +-2^30 voxels, where the conversion to int32_t would be undefined.
+constexpr double kVoxelKeyLimit = 1073741824.0;  // 2^30: keys stay below it in magnitude
+
 inline std::optional<VoxelKey> voxelKeyOf(const Eigen::Vector3d& p, double inverse_size) {
-  constexpr double kLimit = 1073741824.0;  // 2^30
   int32_t index[3];
   for (int a = 0; a < 3; ++a) {
     const double s = std::floor(p(a) * inverse_size);
-    if (!(std::abs(s) < kLimit)) return std::nullopt;  // also NaN
+    if (!(std::abs(s) < kVoxelKeyLimit)) return std::nullopt;  // also NaN
     index[a] = static_cast<int32_t>(s);
   }
   return VoxelKey{index[0], index[1], index[2]};
