@@ -86,3 +86,57 @@ TEST_CASE("undistortion of a simulated sweep recovers the static geometry") {
   CHECK(worst < 0.02);
   CHECK(worst_raw > 0.5);  // 12 m/s over a 0.1 s sweep: the correction matters
 }
+
+TEST_CASE("undistortToEnd places each point with its segment's pose, at small and large angles") {
+  // The end-frame shortcut must equal poseAt's pose for every point: tiny rates (the series
+  // branch), rates that turn more than 0.1 rad within a segment (sin / cos), points before the
+  // first segment and after the last.
+  for (const double rate : {0.0, 1e-9, 0.7, 25.0}) {
+    std::vector<MotionSegment> segments;
+    for (int k = 0; k < 4; ++k) {
+      MotionSegment s;
+      s.time = 10.0 + 0.025 * k;
+      s.rotation = Eigen::AngleAxisd(0.3 * k + 0.1, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+      s.position = Eigen::Vector3d(1.0 * k, -2.0, 0.5 * k);
+      s.velocity = Eigen::Vector3d(3, -1, 0.2 * k);
+      s.acceleration = Eigen::Vector3d(0.5, 0.1, -9.8);
+      s.angular_velocity = rate * Eigen::Vector3d(0.3 * k - 0.5, 0.8, -0.2).normalized();
+      segments.push_back(s);
+    }
+    Scan scan;
+    scan.start_time = 9.99;
+    scan.end_time = 10.12;
+    for (int i = 0; i < 3000; ++i) {
+      ScanPoint p;
+      p.x = static_cast<float>(5.0 + 0.01 * i);
+      p.y = static_cast<float>(-3.0 + 0.002 * i);
+      p.z = static_cast<float>(1.0 - 0.001 * i);
+      p.time = 0.13 * i / 3000.0;
+      scan.points.push_back(p);
+    }
+    const Eigen::Matrix3d end_rotation =
+        Eigen::AngleAxisd(0.9, Eigen::Vector3d(0, 1, 1).normalized()).matrix();
+    const Eigen::Vector3d end_position(4, 5, 6);
+    Eigen::Isometry3d body_T_lidar = Eigen::Isometry3d::Identity();
+    body_T_lidar.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).matrix();
+    body_T_lidar.translation() = Eigen::Vector3d(0.1, 0, 0.3);
+    const auto out = undistortToEnd(scan, segments, end_rotation, end_position, body_T_lidar);
+    REQUIRE(out.size() == scan.points.size());
+    double worst = 0;
+    for (size_t i = 0; i < out.size(); ++i) {
+      const ScanPoint& p = scan.points[i];
+      const double t = scan.start_time + p.time;
+      size_t k = 0;
+      while (k + 1 < segments.size() && segments[k + 1].time <= t) ++k;
+      Eigen::Matrix3d R;
+      Eigen::Vector3d pos;
+      poseAt(segments[k], t, &R, &pos);
+      const Eigen::Vector3d expected =
+          end_rotation.transpose() *
+          (R * (body_T_lidar * Eigen::Vector3d(p.x, p.y, p.z)) + pos - end_position);
+      worst = std::max(worst, (out[i] - expected).norm());
+    }
+    INFO("angular rate " << rate << " rad/s: worst difference " << worst << " m");
+    CHECK(worst < 1e-12);
+  }
+}
