@@ -8,30 +8,56 @@
 #include <stdexcept>
 #include <utility>
 
+#include "recent_keys.hpp"
 #include "voxel_key.hpp"
 
 namespace stlio {
+namespace {
+using Recent = RecentKeys<4096>;
+}  // namespace
 
 struct ShortTermStaticMap::Impl {
-  struct Scan {
-    double time = 0;
-    uint64_t bit = 0;                              // this scan's bit in Voxel::scans
-    std::vector<std::pair<VoxelKey, int>> counts;  // each voxel once
-  };
   struct Voxel {
+    VoxelKey key;
     int points = 0;      // static points within the lifetime
     int pending = 0;     // points of the scan being added, not yet in `points`
     uint64_t scans = 0;  // which of the live scans gave them (scan sequence mod 64)
   };
+  struct Scan {
+    double time = 0;
+    uint64_t bit = 0;                              // this scan's bit in Voxel::scans
+    std::vector<std::pair<uint32_t, int>> counts;  // (slot, points), each voxel once
+  };
   bool isStatic(const Voxel& v, const ShortTermStaticMapConfig& c) const {
     return v.points >= c.min_points && __builtin_popcountll(v.scans) >= c.min_scans;
   }
-  tsl::robin_map<VoxelKey, Voxel, VoxelKeyHash> live;
+  // Voxels live in stable slots, so a scan's list and the expiry reach them without hashing;
+  // the index is asked once per voxel run of a scan, and not even that when `recent` knows it.
+  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> index;
+  std::vector<Voxel> voxels;
+  std::vector<uint32_t> free_slots;
   uint64_t sequence = 0;
   std::deque<Scan> scans;
   size_t static_voxels = 0;
   size_t refused = 0;
   double inverse = 5.0;
+
+  // The voxel's slot, a new one if there is room, else Recent::kNone.
+  uint32_t slotOf(const VoxelKey& k, size_t max_voxels) {
+    if (const auto it = index.find(k); it != index.end()) return it->second;
+    if (index.size() >= max_voxels) return Recent::kNone;
+    uint32_t slot;
+    if (free_slots.empty()) {
+      slot = static_cast<uint32_t>(voxels.size());
+      voxels.emplace_back();
+    } else {
+      slot = free_slots.back();
+      free_slots.pop_back();
+    }
+    voxels[slot] = Voxel{k, 0, 0, 0};
+    index.emplace(k, slot);
+    return slot;
+  }
 };
 
 ShortTermStaticMap::ShortTermStaticMap(const ShortTermStaticMapConfig& config)
@@ -53,17 +79,16 @@ void ShortTermStaticMap::expire(double now) {
   Impl& m = *impl_;
   while (!m.scans.empty() && m.scans.front().time < now - config_.lifetime_seconds) {
     const Impl::Scan& scan = m.scans.front();
-    for (const auto& [key, n] : scan.counts) {
-      const auto it = m.live.find(key);
-      const bool was = m.isStatic(it->second, config_);
-      Impl::Voxel v = it->second;
+    for (const auto& [slot, n] : scan.counts) {
+      Impl::Voxel& v = m.voxels[slot];
+      const bool was = m.isStatic(v, config_);
       v.points -= n;
       v.scans &= ~scan.bit;
       if (was && !m.isStatic(v, config_)) --m.static_voxels;
-      if (v.points <= 0)
-        m.live.erase(it);
-      else
-        it.value() = v;
+      if (v.points <= 0) {
+        m.index.erase(v.key);
+        m.free_slots.push_back(slot);
+      }
     }
     m.scans.pop_front();
   }
@@ -79,31 +104,29 @@ void ShortTermStaticMap::update(double now, const Eigen::Vector3d& sensor,
   scan.time = time;
   // More than 64 live scans: bits are shared and scans under-counted (voxels look less static).
   scan.bit = uint64_t{1} << (m.sequence++ % 64);
-  // One lookup per point (none for a run of points in one voxel): the scan's count lives in the
-  // voxel until the scan is done, and the scan lists each voxel it touched once.
+  // A scan's count lives in the voxel until the scan is done, and the scan lists each voxel it
+  // touched once. Consecutive points mostly share a voxel, and a ring (or column) later the
+  // voxel is met again: `recent` answers both without the index.
   const double range2 = config_.max_range * config_.max_range;
-  std::optional<VoxelKey> last;
-  Impl::Voxel* voxel = nullptr;
+  Recent recent;
   for (const Eigen::Vector3d& p : static_points) {
     if (!((p - sensor).squaredNorm() <= range2)) continue;  // also NaN
     const std::optional<VoxelKey> k = voxelKeyOf(p, m.inverse);
     if (!k) continue;
-    if (!last || !(*last == *k)) {
-      last = k;
-      auto it = m.live.find(*k);
-      if (it == m.live.end() && m.live.size() < config_.max_voxels)
-        it = m.live.emplace(*k, Impl::Voxel{}).first;
-      // Valid until the next insertion, i.e. the next voxel; none at the cap (points refused).
-      voxel = it == m.live.end() ? nullptr : &it.value();
-      if (voxel && voxel->pending == 0) scan.counts.emplace_back(*k, 0);  // first of this scan
+    uint32_t slot = recent.find(*k);
+    if (slot == Recent::kNone) {
+      slot = m.slotOf(*k, config_.max_voxels);
+      if (slot == Recent::kNone) {  // at the cap: the point is refused
+        ++m.refused;
+        continue;
+      }
+      recent.put(*k, slot);
     }
-    if (voxel)
-      ++voxel->pending;
-    else
-      ++m.refused;
+    Impl::Voxel& v = m.voxels[slot];
+    if (v.pending++ == 0) scan.counts.emplace_back(slot, 0);  // first of this scan
   }
-  for (auto& [key, n] : scan.counts) {
-    Impl::Voxel& v = m.live.find(key).value();
+  for (auto& [slot, n] : scan.counts) {
+    Impl::Voxel& v = m.voxels[slot];
     const bool was = m.isStatic(v, config_);
     n = v.pending;
     v.pending = 0;
@@ -116,11 +139,11 @@ void ShortTermStaticMap::update(double now, const Eigen::Vector3d& sensor,
 bool ShortTermStaticMap::isStatic(const Eigen::Vector3d& p) const {
   const std::optional<VoxelKey> k = voxelKeyOf(p, impl_->inverse);
   if (!k) return false;
-  const auto it = impl_->live.find(*k);
-  return it != impl_->live.end() && impl_->isStatic(it->second, config_);
+  const auto it = impl_->index.find(*k);
+  return it != impl_->index.end() && impl_->isStatic(impl_->voxels[it->second], config_);
 }
 
-size_t ShortTermStaticMap::voxelCount() const { return impl_->live.size(); }
+size_t ShortTermStaticMap::voxelCount() const { return impl_->index.size(); }
 size_t ShortTermStaticMap::staticVoxelCount() const { return impl_->static_voxels; }
 size_t ShortTermStaticMap::refusedPoints() const { return impl_->refused; }
 

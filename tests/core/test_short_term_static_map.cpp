@@ -118,6 +118,14 @@ TEST_CASE(
   CHECK(m.voxelCount() == 1);
   CHECK(m.refusedPoints() == 4);
   CHECK(m.isStatic(five[4]));
+  for (int i = 0; i < 4; ++i) CHECK_FALSE(m.isStatic(five[i]));  // expired, their slots reused
+  m.update(10.1, kSensor, {five[0], five[0]});                   // a reused slot starts from zero
+  CHECK(m.voxelCount() == 2);
+  CHECK(m.isStatic(five[0]));
+  m.update(12.05, kSensor, {});  // the scan at 10.0 expires, the one at 10.1 not yet
+  CHECK(m.voxelCount() == 1);
+  CHECK_FALSE(m.isStatic(five[4]));
+  CHECK(m.isStatic(five[0]));
 }
 
 TEST_CASE("short-term static map: rejects bad configuration") {
