@@ -36,6 +36,8 @@ if(STLIO_SANITIZE)
   endif()
 endif()
 
+include(cmake/arch.cmake)
+
 # Warnings as errors for project code only: third-party headers are included as SYSTEM.
 add_library(stlio_warnings INTERFACE)
 target_compile_options(stlio_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)

@@ -20,4 +20,4 @@ target_link_libraries(stlio_daemon PUBLIC stlio_dds stlio_run stlio_core Threads
                                    PRIVATE stlio_yaml stlio_warnings)
 
 add_executable(stliod stliod_main.cpp)
-target_link_libraries(stliod PRIVATE stlio_daemon CLI11::CLI11 PkgConfig::SYSTEMD stlio_warnings)
+target_link_libraries(stliod PRIVATE stlio_daemon CLI11::CLI11 PkgConfig::SYSTEMD stlio_warnings stlio_cpu_check)

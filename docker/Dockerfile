@@ -3,11 +3,13 @@
 # only that package and its dependencies and runs the daemon as a non-root user.
 #   docker build -f docker/Dockerfile -t stlio .
 #   docker run --rm --network host -v stlio-state:/var/lib/stlio stlio
+# An image for CPUs older than the building one: --build-arg STLIO_ARCH=portable (README).
 FROM debian:12 AS build
+ARG STLIO_ARCH=auto
 COPY . /src
 RUN bash /src/tools/setup.sh \
  && cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr \
-          -DSTLIO_BUILD_TESTS=OFF \
+          -DSTLIO_BUILD_TESTS=OFF -DSTLIO_ARCH="$STLIO_ARCH" \
  && cmake --build /build -j "$(nproc)" \
  && cd /build && cpack -G DEB
 

@@ -10,7 +10,7 @@ target_link_libraries(stlio_catch_main PUBLIC Catch2::Catch2)
 function(stlio_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE stlio_catch_main ${ARG_LIBS} stlio_warnings)
+  target_link_libraries(${name} PRIVATE stlio_catch_main ${ARG_LIBS} stlio_warnings stlio_cpu_check)
   target_compile_definitions(${name} PRIVATE
     STLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STLIO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

@@ -118,7 +118,9 @@ TEST_CASE("spatial consistency: a confirmed object takes in its UNRELIABLE neigh
   };
   const ShortTermStaticMap empty;
   SpatialConsistencyConfig config;
-  config.grow_distance = 0.5;
+  // The downsampled box and front (0.5 m voxels) are 0.5 m apart, on the grid; not 0.5 itself:
+  // whether 0.5 <= 0.5 holds then depends on the last bit of the grid's arithmetic (FMA or not).
+  config.grow_distance = 0.6;
   const SpatialConsistencyResult r = check(c, empty, config);
   REQUIRE(r.clusters.size() == 1);
   CHECK(r.clusters[0].verdict == ClusterVerdict::kDynamic);

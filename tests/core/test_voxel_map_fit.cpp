@@ -180,7 +180,8 @@ TEST_CASE("fitPlane's covariance agrees with a Monte-Carlo estimate") {
       cov.bottomLeftCorner<3, 3>() *= -1;
     }
     Eigen::Matrix<double, 6, 1> e;
-    e << plane->normal - normal, plane->center - center;
+    e.head<3>() = plane->normal - normal;
+    e.tail<3>() = plane->center - center;
     errors.push_back(project * e);
     predicted += project * cov * project.transpose() / kTrials;
   }

@@ -2,7 +2,7 @@
 # Built by tools/fuzz.sh (clang, -DSTLIO_FUZZ=ON -DSTLIO_SANITIZE=address,undefined).
 function(stlio_fuzz_target name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ${ARGN} stlio_warnings)
+  target_link_libraries(${name} PRIVATE ${ARGN} stlio_warnings stlio_cpu_check)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
@@ -16,4 +16,4 @@ stlio_fuzz_target(fuzz_ros1_bag fuzz_ros1_bag.cpp stlio_io)
 stlio_fuzz_target(fuzz_run_config fuzz_run_config.cpp stlio_run)
 
 add_executable(fuzz_seeds fuzz_seeds.cpp)
-target_link_libraries(fuzz_seeds PRIVATE stlio_dds stlio_io stlio_warnings)
+target_link_libraries(fuzz_seeds PRIVATE stlio_dds stlio_io stlio_warnings stlio_cpu_check)

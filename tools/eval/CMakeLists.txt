@@ -14,6 +14,11 @@ add_library(stlio_eval_metrics STATIC
 )
 target_include_directories(stlio_eval_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stlio_eval_metrics PUBLIC Eigen3::Eigen tsl::robin_map PRIVATE stlio_warnings)
+# GCC 12 with AVX (STLIO_ARCH=auto on x86-64) warns of an out-of-bounds packet load inside
+# Eigen::umeyama that Eigen's own size checks rule out: a false positive in a system header.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/alignment.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+endif()
 
 # stlio_eval: the metrics fed from files (TUM, bags, PCD via stlio_io), the report and the plot.
 find_package(nlohmann_json 3 REQUIRED)
@@ -35,4 +40,4 @@ target_link_libraries(stlio_eval
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt stlio_warnings)
 
 add_executable(stlio-eval stlio_eval_main.cpp)
-target_link_libraries(stlio-eval PRIVATE stlio_eval CLI11::CLI11 stlio_warnings)
+target_link_libraries(stlio-eval PRIVATE stlio_eval CLI11::CLI11 stlio_warnings stlio_cpu_check)

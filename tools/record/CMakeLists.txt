@@ -6,4 +6,4 @@ find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(stlio_record PUBLIC stlio_dds stlio_run
                                    PRIVATE nlohmann_json::nlohmann_json stlio_warnings)
 add_executable(stlio-record stlio_record_main.cpp)
-target_link_libraries(stlio-record PRIVATE stlio_record CLI11::CLI11 stlio_warnings)
+target_link_libraries(stlio-record PRIVATE stlio_record CLI11::CLI11 stlio_warnings stlio_cpu_check)

@@ -28,4 +28,4 @@ target_link_libraries(stlio_sim PUBLIC stlio_core stlio_io Eigen3::Eigen
                                 PRIVATE stlio_yaml Threads::Threads stlio_warnings)
 
 add_executable(stlio-sim stlio_sim_main.cpp)
-target_link_libraries(stlio-sim PRIVATE stlio_sim CLI11::CLI11 stlio_warnings)
+target_link_libraries(stlio-sim PRIVATE stlio_sim CLI11::CLI11 stlio_warnings stlio_cpu_check)
