@@ -42,18 +42,30 @@ std::vector<int32_t> nearestRepresentatives(const std::vector<Eigen::Vector3d>& 
     });
   }
 
+  // A boundary voxel's neighbours, looked up once for all of its points (a voxel holds several
+  // raw points: OS1-128 about 8): CSR lists in forNeighbours' order, so ties resolve as before.
+  std::vector<uint32_t> first(ds.kept.size() + 1, 0);
+  std::vector<int32_t> neighbours;
+  for (size_t k = 0; k < ds.kept.size(); ++k) {
+    first[k] = static_cast<uint32_t>(neighbours.size());
+    if (boundary[k]) forNeighbours(keys[k], [&](int32_t j) { neighbours.push_back(j); });
+  }
+  first[ds.kept.size()] = static_cast<uint32_t>(neighbours.size());
+
   std::vector<int32_t> out(ds.represented_by);
   for (size_t i = 0; i < points.size(); ++i) {
     const int32_t own = out[i];
     if (own < 0 || !boundary[static_cast<size_t>(own)]) continue;
     double best = std::numeric_limits<double>::infinity();
-    forNeighbours(keys[static_cast<size_t>(own)], [&](int32_t j) {
+    for (uint32_t n = first[static_cast<size_t>(own)]; n < first[static_cast<size_t>(own) + 1];
+         ++n) {
+      const int32_t j = neighbours[n];
       const double d2 = (points[ds.kept[static_cast<size_t>(j)]] - points[i]).squaredNorm();
       if (d2 < best || (d2 == best && j < out[i])) {
         best = d2;
         out[i] = j;
       }
-    });
+    }
   }
   return out;
 }

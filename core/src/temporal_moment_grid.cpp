@@ -223,6 +223,9 @@ void TemporalMomentGrid::insertFrame(double frame_time,
 
 void TemporalMomentGrid::popOldestFrame() {
   const Frame& f = impl_->frames.front();
+  // Fewer than 64 frames live: no other share of a cell has the oldest frame's bit, so clearing
+  // it is exact; with more, the bits alias and are gathered again from the live shares.
+  const bool unaliased = impl_->frames.back().id - f.id < 64;
   for (const FrameShare& share : f.shares) {
     Cell& cell = impl_->cells[share.slot];
     if (cell.empty() || cell.oldest().frame_id != f.id) continue;
@@ -234,6 +237,10 @@ void TemporalMomentGrid::popOldestFrame() {
     }
     cell.all.add(share.moments, shiftOf(f.time, cell.ref_time), -1.0);
     cell.popOldest();
+    if (unaliased) {
+      cell.frame_bits &= ~frameBit(f.id);
+      continue;
+    }
     cell.frame_bits = 0;
     for (size_t i = cell.first; i < cell.shares.size(); ++i)
       cell.frame_bits |= frameBit(cell.shares[i].frame_id);

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -205,4 +206,42 @@ TEST_CASE("moment grid: memory follows the window, not the busiest time it ever 
   INFO("standing " << standing << " B, after moving on " << busy.memoryBytes() << " B, fresh "
                    << fresh.memoryBytes() << " B");
   CHECK(busy.memoryBytes() < 1.25 * fresh.memoryBytes());
+}
+
+TEST_CASE("moment grid: frame counts follow expiry, with fewer and more than 64 frames live") {
+  // popOldestFrame clears the oldest frame's bit directly while fewer than 64 frames are live,
+  // and gathers the bits again from the live shares once they alias: both must give the count
+  // of distinct frame bits (frame id mod 64) among the cell block's live points.
+  for (const double window : {3.0, 9.0}) {  // 31 and 91 frames at 10 Hz
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.05, 0.95);
+    std::bernoulli_distribution present(0.6);  // a cell misses some frames
+    TemporalMomentGrid grid(TemporalMomentGridConfig{window, 0.5});
+    std::vector<Stored> all;
+    const Eigen::Vector3d q(0.5, 0.5, 0.5);  // the block of cells [0, 1)^3
+    for (int f = 0; f < 160; ++f) {
+      const double t = kEpoch + 0.1 * f;
+      std::vector<Eigen::Vector3d> pts;
+      std::vector<double> times;
+      for (int i = 0; i < 8; ++i) {
+        if (!present(rng)) continue;
+        pts.emplace_back(u(rng), u(rng), u(rng));
+        times.push_back(t);
+        all.push_back(Stored{pts.back(), t, f});
+      }
+      grid.expire(t);
+      grid.insertFrame(t, pts, times);
+      std::vector<bool> bits(64, false);
+      int neighbours = 0;
+      for (const Stored& s : all) {
+        if (s.t < t - window) continue;
+        bits[static_cast<size_t>(s.frame % 64)] = true;
+        ++neighbours;
+      }
+      const NeighbourhoodMoments m = grid.moments(q, t, 1.0);
+      INFO("window " << window << " s, frame " << f);
+      REQUIRE(m.neighbours == neighbours);
+      REQUIRE(m.frames == static_cast<int>(std::count(bits.begin(), bits.end(), true)));
+    }
+  }
 }
