@@ -15,10 +15,12 @@ namespace stlio {
 namespace {
 
 // Moments of a set of points about an origin (cell centre, reference time), time unscaled.
+// Stored unaligned: with AVX, Eigen aligns 4-vectors to 32 bytes, which padded a frame's share
+// of a cell from 176 to 224 bytes (M_t +12 %); unaligned loads cost nothing measurable here.
 struct Moments {
   double count = 0;
-  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-  Eigen::Matrix4d outer = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 1, Eigen::DontAlign> sum = Eigen::Vector4d::Zero();
+  Eigen::Matrix<double, 4, 4, Eigen::DontAlign> outer = Eigen::Matrix4d::Zero();
 
   // Adds (sign +1) or removes (-1) `m`, taken about an origin `shift` away from this one's
   // (shift = m's origin - this origin): sum (v + s) (v + s)^T expanded.
