@@ -64,10 +64,10 @@ ShortTermStaticMap::ShortTermStaticMap(const ShortTermStaticMapConfig& config)
     : config_(config), impl_(std::make_unique<Impl>()) {
   if (!(config.voxel_size > 0) || !(config.lifetime_seconds > 0) || !(config.max_range > 0) ||
       config.min_points < 1 || config.max_voxels < 1 || config.min_scans < 1 ||
-      config.min_scans > 64)
+      config.min_scans > 64 || config.max_voxels >= Recent::kNone)
     throw std::invalid_argument(
         "ShortTermStaticMap: voxel_size, lifetime_seconds, max_range, min_points and max_voxels "
-        "must be positive, min_scans in [1, 64]");
+        "must be positive (max_voxels below 2^32 - 1), min_scans in [1, 64]");
   impl_->inverse = 1.0 / config.voxel_size;
 }
 

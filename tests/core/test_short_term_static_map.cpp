@@ -141,6 +141,9 @@ TEST_CASE("short-term static map: rejects bad configuration") {
   CHECK_THROWS_AS(make([](auto& c) { c.lifetime_seconds = -1; }), std::invalid_argument);
   CHECK_THROWS_AS(make([](auto& c) { c.max_range = 0; }), std::invalid_argument);
   CHECK_THROWS_AS(make([](auto& c) { c.min_points = 0; }), std::invalid_argument);
+  // Slots are 32-bit: the cap must leave the "none" value free.
+  CHECK_THROWS_AS(make([](auto& c) { c.max_voxels = size_t{UINT32_MAX}; }), std::invalid_argument);
+  CHECK_NOTHROW(make([](auto& c) { c.max_voxels = size_t{UINT32_MAX} - 1; }));
   CHECK_THROWS_AS(make([](auto& c) { c.min_scans = 0; }), std::invalid_argument);
   CHECK_THROWS_AS(make([](auto& c) { c.min_scans = 65; }), std::invalid_argument);
   CHECK_NOTHROW(make([](auto& c) { c.min_scans = 64; }));

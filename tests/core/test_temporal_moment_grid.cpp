@@ -212,7 +212,7 @@ TEST_CASE("moment grid: frame counts follow expiry, with fewer and more than 64 
   // popOldestFrame clears the oldest frame's bit directly while fewer than 64 frames are live,
   // and gathers the bits again from the live shares once they alias: both must give the count
   // of distinct frame bits (frame id mod 64) among the cell block's live points.
-  for (const double window : {3.0, 9.0}) {  // 31 and 91 frames at 10 Hz
+  for (const double window : {3.0, 6.35, 6.45, 9.0}) {  // 31, 64, 65 and 91 frames at 10 Hz
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(0.05, 0.95);
     std::bernoulli_distribution present(0.6);  // a cell misses some frames

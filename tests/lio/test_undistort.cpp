@@ -140,3 +140,32 @@ TEST_CASE("undistortToEnd places each point with its segment's pose, at small an
     CHECK(worst < 1e-12);
   }
 }
+
+TEST_CASE("undistortToEnd's small-angle series is exact to double rounding at its 0.1 rad edge") {
+  // One segment, no translation: a unit point comes out as Exp(w tau) applied to it. Just below
+  // 0.1 rad the series is used, just above sin and cos; both must match AngleAxis to a few ulps.
+  // That pins the coefficients down to the a^6 term (2e-10 there: 0.2 % off in it fails); the
+  // a^8 term (3e-14) only keeps the rounding.
+  for (const double angle : {0.0999, 0.1001, 1e-4}) {
+    MotionSegment s;
+    s.time = 5.0;
+    const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+    s.angular_velocity = axis * (angle / 0.05);
+    Scan scan;
+    scan.start_time = 5.0;
+    scan.end_time = 5.1;
+    ScanPoint p;
+    const Eigen::Vector3d v = Eigen::Vector3d(0.6, 0.0, 0.8);
+    p.x = 0.6f;
+    p.y = 0.0f;
+    p.z = 0.8f;
+    p.time = 0.05;
+    scan.points.push_back(p);
+    const auto out = undistortToEnd(scan, {s}, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
+                                    Eigen::Isometry3d::Identity());
+    const Eigen::Vector3d expected =
+        Eigen::AngleAxisd(angle, axis) * Eigen::Vector3d(v.cast<float>().cast<double>());
+    INFO("angle " << angle << " rad");
+    CHECK((out[0] - expected).norm() < 1e-15);
+  }
+}
