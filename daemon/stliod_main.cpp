@@ -51,7 +51,7 @@ std::string mb(uint64_t bytes) {
       static_cast<uint64_t>(std::llround(static_cast<double>(bytes) / 1048576.0)));
 }
 
-std::string statusLine(const daemon::Pipeline::Counters& c) {
+std::string statusLine(const daemon::Pipeline::Counters& c, const daemon::DdsPublisher& p) {
   return "scans " + std::to_string(c.scans_received) + " received, " +
          std::to_string(c.scans_published) + " published, " + std::to_string(c.scans_dropped) +
          " dropped, " + std::to_string(c.scans_rejected) + " rejected; IMU " +
@@ -59,7 +59,8 @@ std::string statusLine(const daemon::Pipeline::Counters& c) {
          " rejected); memory MB: process " + mb(c.process_rss_bytes) + ", heap in use " +
          mb(c.heap_in_use_bytes) + ", long-term map " + mb(c.long_term_map_bytes) +
          ", temporal window " + mb(c.temporal_window_bytes) + ", static map " +
-         mb(c.static_map_bytes);
+         mb(c.static_map_bytes) + ", static map copy " + mb(p.mapCopyBytes()) + "; map snapshots " +
+         std::to_string(p.snapshotsPublished());
 }
 
 void reload(const std::string& path, daemon::DaemonConfig& current, daemon::Pipeline& pipeline) {
@@ -118,14 +119,14 @@ int serve(const std::string& config_path, daemon::DaemonConfig config) {
       }
       // A stage stuck for half the watchdog interval stops the pings: systemd restarts us.
       if (watchdog && pipeline.stalestStageSeconds() < stale_limit) sd_notify(0, "WATCHDOG=1");
-      sd_notify(0, ("STATUS=" + statusLine(pipeline.counters())).c_str());
+      sd_notify(0, ("STATUS=" + statusLine(pipeline.counters(), publisher)).c_str());
     }
     log(std::string("stopping on ") + (received == SIGTERM ? "SIGTERM" : "SIGINT") +
         ": draining the queues");
     sd_notify(0, "STOPPING=1");
   }  // readers deleted: no more input
   pipeline.stop();
-  log("stopped: " + statusLine(pipeline.counters()));
+  log("stopped: " + statusLine(pipeline.counters(), publisher));
   if (!config.state_dir.empty()) {
     publisher.writeStateFiles(config.state_dir);
     log("wrote " + config.state_dir + "/static_map.pcd and trajectory.tum");

@@ -83,8 +83,13 @@ void DdsPublisher::onStatus(const dds::StatusMessage& status) {
   if (write_failures_ > 0 && s.message.empty())
     s.message = std::to_string(write_failures_) + " writes failed; last: " + last_write_error_;
   if (const std::string problem = map_->problem(); !problem.empty()) s.message = problem;
+  s.memory.push_back({"static_map_copy", map_->replicaBytes()});
   tryWrite(status_, s);
 }
+
+uint64_t DdsPublisher::snapshotsPublished() const { return map_->snapshotsPublished(); }
+
+uint64_t DdsPublisher::mapCopyBytes() const { return map_->replicaBytes(); }
 
 void DdsPublisher::writeStateFiles(const std::string& dir) {
   map_->stop();

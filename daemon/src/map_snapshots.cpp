@@ -10,6 +10,7 @@
 namespace stlio::daemon {
 namespace {
 constexpr int kSnapshotNice = 10;
+constexpr double kTrimPeriod = 5.0;  // s of scan time between malloc_trim calls at the most
 }  // namespace
 
 MapSnapshots::MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period)
@@ -33,6 +34,8 @@ void MapSnapshots::loop() {
       apply(item);
     } else if (stopping_) {
       break;
+    } else if (replica_.version() > 0 && !broken_.load(std::memory_order_relaxed)) {
+      serve(last_pose_time_);  // no scans come: a reader that joins now still gets the map
     }
   }
   while (queue_.try_dequeue(item)) apply(item);
@@ -47,18 +50,35 @@ void MapSnapshots::apply(Item& item) {
     broken_.store(true, std::memory_order_release);
     return;
   }
-  if (item.pose_time - last_snapshot_time_ < period_) return;
-  last_snapshot_time_ = item.pose_time;
-  try {
-    dds::MapSnapshotMessage snap;
-    snap.header = item.delta.header;
-    snap.snapshot = replica_.snapshot();
-    writer_.write(snap);
-  } catch (const std::exception&) {
-    // A slow late joiner (or no memory for the copy): the next snapshot comes a period later.
+  replica_bytes_.store(replica_.memoryBytes(), std::memory_order_relaxed);
+  last_header_ = item.delta.header;
+  last_pose_time_ = item.pose_time;
+  serve(item.pose_time);
+}
+
+void MapSnapshots::serve(double pose_time) {
+  const dds::Writer<dds::MapSnapshotMessage>::Matches matches = writer_.matches();
+  const bool joined = matches.total > matches_seen_;
+  matches_seen_ = matches.total;
+  const bool due = pose_time - last_snapshot_time_ >= period_;
+  if (joined || (due && matches.current > 0)) {
+    last_snapshot_time_ = pose_time;
+    try {
+      dds::MapSnapshotMessage snap;
+      snap.header = last_header_;
+      snap.snapshot = replica_.snapshot();
+      writer_.write(snap);
+      published_.fetch_add(1, std::memory_order_relaxed);
+    } catch (const std::exception&) {
+      // A slow late joiner (or no memory for the copy): the next snapshot comes a period later.
+    }
+  } else if (pose_time - last_trim_time_ < kTrimPeriod) {
+    return;
   }
-  // The snapshot and its serialised sample (each the size of the map) are gone: hand their pages
-  // back, here on this low-priority thread, once a period.
+  // A snapshot and its serialised sample (each the size of the map) are gone, and the per-scan
+  // buffers come and go: hand the free pages back, on this low-priority thread, after each
+  // snapshot and at least every kTrimPeriod.
+  last_trim_time_ = pose_time;
   releaseFreeMemory();
 }
 

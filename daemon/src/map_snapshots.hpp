@@ -1,8 +1,13 @@
 #pragma once
 // The daemon's copy of the static map, rebuilt from its own deltas on a thread of its own, which
-// also publishes the periodic snapshots: building a snapshot of a large map takes 100+ ms, which
-// must not hold up the per-scan outputs. The publish thread hands each delta over through a
-// bounded SPSC queue (a full queue makes it wait: a delta is never lost, or the map would break).
+// also publishes the snapshots: building a snapshot of a large map takes 100+ ms, which must not
+// hold up the per-scan outputs. The publish thread hands each delta over through a bounded SPSC
+// queue (a full queue makes it wait: a delta is never lost, or the map would break).
+//
+// A snapshot goes out when a new snapshot reader has matched (a late joiner gets the map at
+// once, whatever the period), and every `period` s of scan time while any reader is matched (one
+// that lost deltas recovers). With no reader none is built: a snapshot and its serialised
+// sample are each the size of the map, and sending it costs the estimator's cores a few ms.
 #include <readerwriterqueue/readerwriterqueue.h>
 
 #include <atomic>
@@ -17,7 +22,8 @@ namespace stlio::daemon {
 
 class MapSnapshots {
  public:
-  // Publishes a snapshot on `writer` every `period` s of scan time (the deltas' pose times).
+  // Publishes snapshots on `writer`: on a new match, and every `period` s of scan time (the
+  // deltas' pose times) while a reader is matched.
   MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period);
   ~MapSnapshots();  // stop()
   MapSnapshots(const MapSnapshots&) = delete;
@@ -30,6 +36,9 @@ class MapSnapshots {
   MapSnapshot map() const;
   // Set when the deltas did not chain (a core bug): snapshots stop rather than lie.
   std::string problem() const;
+  uint64_t snapshotsPublished() const { return published_.load(std::memory_order_relaxed); }
+  // The copy's heap (StaticMapReplica::memoryBytes), as of the last delta applied.
+  uint64_t replicaBytes() const { return replica_bytes_.load(std::memory_order_relaxed); }
 
  private:
   struct Item {
@@ -38,6 +47,8 @@ class MapSnapshots {
   };
   void loop();
   void apply(Item& item);
+  // A snapshot if a reader joined or one is due, and the allocator's free pages handed back.
+  void serve(double pose_time);
 
   dds::Writer<dds::MapSnapshotMessage>& writer_;
   double period_;
@@ -46,7 +57,11 @@ class MapSnapshots {
   StaticMapReplica replica_;  // map thread only until stop()
   std::string problem_;       // written once, before broken_ is set (release)
   std::atomic<bool> broken_{false};
-  double last_snapshot_time_ = -1e300;
+  double last_snapshot_time_ = -1e300, last_trim_time_ = -1e300;
+  io::Header last_header_;     // of the last delta applied, for the snapshots
+  double last_pose_time_ = 0;  // of the last delta applied
+  uint32_t matches_seen_ = 0;  // the writer's total matches at the last check
+  std::atomic<uint64_t> published_{0}, replica_bytes_{0};
   std::thread thread_;
 };
 

@@ -179,29 +179,16 @@ TEST_CASE("ROS 2 bags from an independent writer replay into stliod as their ROS
   }
 }
 
-TEST_CASE("a late subscriber rebuilds the map from a snapshot and the deltas after it") {
-  const int domain = 62;
-  const std::string dir = caseDir("late_joiner");
-  const std::string bag = run::test::simulate(dir, "vlp16", 8.0);
-  const std::string sensor = run::test::sensorConfig("vlp16");
-  // Few deltas kept: a subscriber joining after them needs a snapshot.
-  const std::string config = stlio::test::writeDaemonConfig(
-      dir, sensor, domain, "snapshot_period: 0.5\ndelta_history: 8\n");
-  BackgroundProcess daemon({STLIO_DAEMON_PROGRAM, "--config", config}, dir + "/stliod.log");
-
-  dds::Participant participant(static_cast<uint32_t>(domain));
-  std::atomic<int> scans{0};
-  dds::Reader<dds::ScanLabelsMessage> labels(participant, "rt/stlio/labels", dds::reliableQos(),
-                                             [&](dds::ScanLabelsMessage&&) { ++scans; });
-  std::thread replay([&] { runProgram(replayArgs(bag, domain), dir); });
-  REQUIRE(waitUntil([&] { return scans.load() >= 40; }, 30));
-  // Joins now, 40 scans in: the deltas before the last 8 are gone.
-  dds::Reader<dds::MapDeltaMessage> deltas(participant, "rt/stlio/map_delta",
+// A subscriber that joins `live`'s daemon 40 scans into the replay, after the deltas it keeps
+// (delta_history 8), and follows the map until the daemon stops. Returns the daemon's log.
+static std::string joinLate(LiveDaemon& live, record::MapFollower& follower,
+                            uint64_t& first_delta) {
+  std::thread replay([&] { runProgram(replayArgs(live.bag, live.domain), live.dir); });
+  REQUIRE(waitUntil([&] { return live.scans.load() >= 40; }, 30));
+  dds::Reader<dds::MapDeltaMessage> deltas(live.participant, "rt/stlio/map_delta",
                                            dds::latchedQos(1000));
-  dds::Reader<dds::MapSnapshotMessage> snapshots(participant, "rt/stlio/map_snapshot",
+  dds::Reader<dds::MapSnapshotMessage> snapshots(live.participant, "rt/stlio/map_snapshot",
                                                  dds::latchedQos(1));
-  record::MapFollower follower;
-  uint64_t first_delta = 0;
   auto drain = [&] {
     for (auto& d : deltas.take()) {
       if (first_delta == 0) first_delta = d.delta.version;
@@ -209,19 +196,42 @@ TEST_CASE("a late subscriber rebuilds the map from a snapshot and the deltas aft
     }
     for (auto& s : snapshots.take()) follower.addSnapshot(s.snapshot);
   };
-  while (daemon.running() && scans.load() < 80) {
+  while (live.daemon.running() && live.scans.load() < 80) {
     drain();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   replay.join();
-  daemon.signal(SIGTERM);
-  REQUIRE(daemon.wait() == 0);
+  live.daemon.signal(SIGTERM);
+  REQUIRE(live.daemon.wait() == 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   drain();
+  return live.daemon.log();
+}
+
+TEST_CASE("a late subscriber rebuilds the map from a snapshot and the deltas after it") {
+  LiveDaemon live("late_joiner", 62, "snapshot_period: 0.5\ndelta_history: 8\n");
+  record::MapFollower follower;
+  uint64_t first_delta = 0;
+  joinLate(live, follower, first_delta);
   CHECK(first_delta > 1);  // it did miss the start
   CHECK(follower.snapshotsUsed() >= 1);
   REQUIRE(follower.synchronised());
-  CHECK(follower.snapshot().points == pcdPoints(dir + "/state/static_map.pcd"));
+  CHECK(follower.snapshot().points == pcdPoints(live.dir + "/state/static_map.pcd"));
+}
+
+TEST_CASE("snapshots go to readers only: none while nobody listens, one at once for a joiner") {
+  // Never due by the period in an 8 s bag: the one snapshot is the joiner's.
+  LiveDaemon live("snapshot_on_join", 75, "snapshot_period: 1000\ndelta_history: 8\n");
+  record::MapFollower follower;
+  uint64_t first_delta = 0;
+  const std::string log = joinLate(live, follower, first_delta);
+  INFO(log);
+  CHECK(first_delta > 1);
+  REQUIRE(follower.synchronised());
+  CHECK(follower.snapshotsUsed() == 1);
+  CHECK(follower.snapshot().points == pcdPoints(live.dir + "/state/static_map.pcd"));
+  // The stopped: line counts them: the first delta found no reader, the join made one.
+  CHECK(log.find("; map snapshots 1\n") != std::string::npos);
 }
 
 TEST_CASE("killing the replay mid-run and restarting it ends cleanly") {

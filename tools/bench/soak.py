@@ -88,8 +88,10 @@ def daemon_counters(log_text):
 
 
 MEMORY_RE = re.compile(r"memory MB: process (\d+), heap in use (\d+), long-term map (\d+), "
-                       r"temporal window (\d+), static map (\d+)")
-MEMORY_KEYS = ["process", "heap_in_use", "long_term_map", "temporal_window", "static_map"]
+                       r"temporal window (\d+), static map (\d+), static map copy (\d+); "
+                       r"map snapshots (\d+)")
+MEMORY_KEYS = ["process", "heap_in_use", "long_term_map", "temporal_window", "static_map",
+               "static_map_copy", "snapshots"]
 
 
 class NotifyListener:

@@ -77,6 +77,13 @@ uint32_t Writer<Message>::matchedReaders() const {
   return status.current_count;
 }
 
+template <class Message>
+typename Writer<Message>::Matches Writer<Message>::matches() const {
+  dds_publication_matched_status_t status{};
+  if (dds_get_publication_matched_status(writer_, &status) < 0) return {};
+  return {status.current_count, status.total_count};
+}
+
 // --- Reader
 template <class Message>
 struct Reader<Message>::Listening {

@@ -41,10 +41,10 @@ struct DaemonConfig {
   run::RunConfig sensor;
   DdsConfig dds;
   QueueConfig queues;
-  double status_period = 1.0;    // s between status messages
-  double snapshot_period = 5.0;  // s between static-map snapshots
-  int delta_history = 200;       // map deltas kept for late joiners (TRANSIENT_LOCAL)
-  std::string state_dir;         // where SIGTERM writes static_map.pcd and trajectory.tum
+  double status_period = 1.0;     // s between status messages
+  double snapshot_period = 30.0;  // s between static-map snapshots while a reader listens
+  int delta_history = 200;        // map deltas kept for late joiners (TRANSIENT_LOCAL)
+  std::string state_dir;          // where SIGTERM writes static_map.pcd and trajectory.tum
 };
 
 // `origin` names the text in messages and resolves a relative sensor path. Throws ConfigError.

@@ -1,8 +1,9 @@
 #pragma once
 // The pipeline's sink on DDS: per scan, odometry (when there is a pose), then the map delta, then
 // the labels (last, so that a subscriber holding the labels of a scan already has the rest);
-// every `snapshot_period` a full static-map snapshot (built on a thread of its own, from the map
-// rebuilt from the deltas: what every subscriber holds), and status as the pipeline reports it.
+// full static-map snapshots for snapshot readers, when one joins and every `snapshot_period`
+// (built on a thread of its own, from the map rebuilt from the deltas: what every subscriber
+// holds; map_snapshots.hpp), and status as the pipeline reports it.
 // It keeps the trajectory; the state files are written from it and the map at shutdown.
 #include <memory>
 #include <string>
@@ -31,6 +32,8 @@ class DdsPublisher : public ScanSink {
   // file. Throws std::runtime_error naming the folder or file.
   void writeStateFiles(const std::string& dir);
   uint64_t writeFailures() const { return write_failures_; }
+  uint64_t snapshotsPublished() const;
+  uint64_t mapCopyBytes() const;  // the map rebuilt from the deltas (StaticMapReplica)
   const std::string& lastWriteError() const { return last_write_error_; }
 
  private:

@@ -2,7 +2,8 @@
 // Typed DDS readers and writers over the plain message structs (stlio/io/messages.hpp,
 // stlio/dds/stlio_messages.hpp). The generated C types stay in this library's .cpp files:
 // Message is one of io::ImuMessage, io::PointCloud2Message, io::OdometryMessage,
-// LivoxDriver2Message, LivoxInterfacesMessage, ScanLabelsMessage, MapDeltaMessage, MapSnapshotMessage, StatusMessage.
+// LivoxDriver2Message, LivoxInterfacesMessage, ScanLabelsMessage, MapDeltaMessage,
+// MapSnapshotMessage, StatusMessage.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -26,6 +27,12 @@ class Writer {
   // Throws DdsError when the sample cannot be written (e.g. a RELIABLE write timed out).
   void write(const Message& message);
   uint32_t matchedReaders() const;
+  // Readers matched now, and ever (each match counted once, also those gone since): a total
+  // that grew tells of a new reader.
+  struct Matches {
+    uint32_t current = 0, total = 0;
+  };
+  Matches matches() const;
   const std::string& topic() const { return topic_; }
 
  private:
