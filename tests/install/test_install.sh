@@ -2,8 +2,9 @@
 # cmake --install into a scratch prefix: the files land in their FHS places, systemd-analyze
 # verifies the unit, and the installed stliod started as the unit starts it (its ExecStart with
 # the directories systemd would pass, the installed Cyclone XML) reaches READY on a test notify
-# socket and stops cleanly on SIGTERM with its state files written; cpack makes a Debian package
-# of it that apt accepts.
+# socket, estimates a recording the installed stlio-sim made and stlio-replay publishes, its
+# odometry received by the installed stlio-record, and stops cleanly on SIGTERM with its state
+# files written; cpack makes a Debian package of it that apt accepts.
 # Usage: test_install.sh BUILD_DIR WORK_DIR DOMAIN
 set -euo pipefail
 build=$1 work=$2 domain=$3
@@ -34,9 +35,15 @@ environment=$(sed -n 's/^Environment=CYCLONEDDS_URI=//p' "$unit")
 export CYCLONEDDS_URI=${environment//'${CONFIGURATION_DIRECTORY}'/$etc}
 grep -q 'NetworkInterface name="lo"' "${CYCLONEDDS_URI#file://}"  # loopback as shipped
 
-python3 - "$work/notify.sock" "$work/stliod.log" "$domain" $exec_start <<'PY'
+# A short recording of the built-in scene, made by the installed simulator.
+"$prefix/bin/stlio-sim" "$work/sim" --duration 5 --no-benchmark --quiet > "$work/sim.log" 2>&1 ||
+  { cat "$work/sim.log"; exit 1; }
+
+python3 - "$work" "$prefix/bin" "$domain" $exec_start <<'PY'
 import os, signal, socket, subprocess, sys, time
-sock_path, log_path, domain, argv = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+work, bin_dir, domain, argv = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+sock_path, log_path = work + "/notify.sock", work + "/stliod.log"
+etc = os.path.dirname(os.environ["CYCLONEDDS_URI"][len("file://"):])
 s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
 s.bind(sock_path)
 s.settimeout(0.2)
@@ -53,11 +60,46 @@ while "READY=1" not in got and time.time() < end:
 if "READY=1" not in got:
     p.kill()
     sys.exit("no READY=1 from the installed stliod: " + open(log_path).read())
+# Keep reading the notify socket as systemd does: stliod sends STATUS every 0.2 s, and a full
+# socket queue would block it.
+import threading
+def drain():
+    while True:
+        try:
+            s.recv(4096)
+        except socket.timeout:
+            pass
+        except OSError:
+            return
+threading.Thread(target=drain, daemon=True).start()
+# The recording through the installed replay (flow-controlled on the daemon's odometry), the
+# daemon's outputs written by the installed recorder.
+record = subprocess.Popen([bin_dir + "/stlio-record", "--out", work + "/rec", "--domain", domain,
+                           "--config", etc + "/sensors/vlp16.yaml"],
+                          stdout=open(work + "/record.log", "w"), stderr=subprocess.STDOUT)
+time.sleep(1.0)  # subscribed before the first scan
+replay = subprocess.run([bin_dir + "/stlio-replay", work + "/sim/data.bag", "--fast", "--domain",
+                         domain, "-q"], capture_output=True, text=True, timeout=120)
+if replay.returncode != 0:
+    p.kill(); record.kill()
+    sys.exit("installed stlio-replay failed: " + replay.stdout + replay.stderr)
+time.sleep(1.0)
 p.send_signal(signal.SIGTERM)
 code = p.wait(timeout=30)
-sys.exit(0 if code == 0 else f"installed stliod exited {code}: " + open(log_path).read())
+if code != 0:
+    record.kill()
+    sys.exit(f"installed stliod exited {code}: " + open(log_path).read())
+if record.wait(timeout=30) != 0:
+    sys.exit("installed stlio-record failed: " + open(work + "/record.log").read())
+poses = open(work + "/rec/trajectory.tum").read().splitlines()
+# 5 s at 10 Hz, the first second initialising: the recorder saw the odometry of the rest.
+if len(poses) < 35:
+    sys.exit(f"the recorder got {len(poses)} odometry messages: " + open(log_path).read())
+print(f"installed stliod: READY, {len(poses)} poses published and recorded")
 PY
-[ -s "$state/static_map.pcd" ] && [ -e "$state/trajectory.tum" ] || { echo "no state files"; exit 1; }
+[ -s "$state/static_map.pcd" ] && [ -s "$state/trajectory.tum" ] || { echo "no state files"; exit 1; }
+cmp -s "$state/trajectory.tum" "$work/rec/trajectory.tum" ||
+  { echo "the recorded trajectory differs from the daemon's"; exit 1; }
 
 # The Debian package of the same install (what docker/Dockerfile builds and installs): it
 # builds, names its library dependencies, holds the unit, and apt accepts it.
