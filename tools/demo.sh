@@ -30,6 +30,17 @@ wait "$daemon"
 wait "$recorder"
 trap - EXIT
 cat "$out/stliod.log" "$out/record.log"
+# The evaluator's table (its JSON line, the same figures, goes to eval.json only), then the
+# accuracy in one line.
 "$build/tools/eval/stlio-eval" "$out/sim" "$out/rec" --plot "$out/trajectory.png" \
-  --json "$out/eval.json"
+  --json "$out/eval.json" > "$out/eval.txt" || { cat "$out/eval.txt"; exit 1; }
+grep -v '^{' "$out/eval.txt"
 echo "demo: daemon outputs in $out/rec (state files in $out/state, plot: $out/trajectory.png)"
+python3 - "$out/eval.json" <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+t, l = e["trajectory"], e["labels"]
+print(f"demo: accuracy: ATE {t['ate_m']['rmse'] * 1000:.1f} mm RMSE ({t['ate_percent_of_path']:.3f} % "
+      f"of the {t['path_length_m']:.0f} m path), dynamic points SA {l['sa'] * 100:.1f} % "
+      f"DA {l['da'] * 100:.1f} % HA {l['ha'] * 100:.1f} %")
+PY
