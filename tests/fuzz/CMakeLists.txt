@@ -16,4 +16,8 @@ stlio_fuzz_target(fuzz_ros1_bag fuzz_ros1_bag.cpp stlio_io)
 stlio_fuzz_target(fuzz_run_config fuzz_run_config.cpp stlio_run)
 
 add_executable(fuzz_seeds fuzz_seeds.cpp)
-target_link_libraries(fuzz_seeds PRIVATE stlio_dds stlio_io stlio_warnings stlio_cpu_check)
+# The .db3 seed is written with sqlite3 itself.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZ_SEED_SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+target_link_libraries(fuzz_seeds PRIVATE stlio_dds stlio_io PkgConfig::FUZZ_SEED_SQLITE
+                                         stlio_warnings stlio_cpu_check)

@@ -1,10 +1,13 @@
 // Writes the fuzzers' seed inputs: small valid examples of every input kind, so fuzzing starts
 // from the formats' structure instead of from nothing. Usage: fuzz_seeds OUTDIR (creates
 // OUTDIR/<target>/...). Run by tools/fuzz.sh before fuzzing.
+#include <sqlite3.h>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -73,13 +76,52 @@ dds::LivoxDriver2Message livox(uint32_t points) {
 void writeFile(const fs::path& path, const std::vector<uint8_t>& bytes) {
   fs::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
 }
 
 // The first byte selects fuzz_pointcloud2's decoder options (0: automatic time convention).
 std::vector<uint8_t> withOptions(uint8_t options, std::vector<uint8_t> cdr) {
   cdr.insert(cdr.begin(), options);
   return cdr;
+}
+
+// A rosbag2 sqlite3 file (its topics and messages tables, as rosbag2 writes them) with one
+// message per topic. Without a valid file to mutate, fuzz_db3 only ever met "not a database".
+struct Db3Message {
+  std::string topic, type;
+  std::vector<uint8_t> cdr;
+};
+
+void writeDb3(const fs::path& path, const std::vector<Db3Message>& messages) {
+  fs::remove(path);
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) throw std::runtime_error("cannot create db3");
+  const auto exec = [&](const std::string& sql) {
+    if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK)
+      throw std::runtime_error(std::string("db3 seed: ") + sqlite3_errmsg(db));
+  };
+  exec(
+      "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
+      "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL)");
+  exec(
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, "
+      "timestamp INTEGER NOT NULL, data BLOB NOT NULL)");
+  for (size_t i = 0; i < messages.size(); ++i) {
+    const Db3Message& m = messages[i];
+    const std::string id = std::to_string(i + 1);
+    exec("INSERT INTO topics VALUES(" + id + ", '" + m.topic + "', '" + m.type + "', 'cdr', '')");
+    sqlite3_stmt* stmt = nullptr;
+    sqlite3_prepare_v2(db, "INSERT INTO messages(topic_id, timestamp, data) VALUES(?, ?, ?)", -1,
+                       &stmt, nullptr);
+    sqlite3_bind_int64(stmt, 1, static_cast<sqlite3_int64>(i + 1));
+    sqlite3_bind_int64(stmt, 2, kStamp);
+    sqlite3_bind_blob(stmt, 3, m.cdr.data(), static_cast<int>(m.cdr.size()), SQLITE_TRANSIENT);
+    const int rc = sqlite3_step(stmt);
+    sqlite3_finalize(stmt);
+    if (rc != SQLITE_DONE) throw std::runtime_error(std::string("db3 seed: ") + sqlite3_errmsg(db));
+  }
+  sqlite3_close(db);
 }
 
 }  // namespace
@@ -105,12 +147,15 @@ int main(int argc, char** argv) {
   {
     io::McapWriter mcap((out / "fuzz_mcap" / "small.mcap").string());
     const uint16_t imu_channel = mcap.addChannel("/imu", "sensor_msgs/msg/Imu", "");
-    const uint16_t cloud_channel =
-        mcap.addChannel("/points", "sensor_msgs/msg/PointCloud2", "");
+    const uint16_t cloud_channel = mcap.addChannel("/points", "sensor_msgs/msg/PointCloud2", "");
     mcap.write(imu_channel, kStamp, dds::encodeCdr(imu()));
     mcap.write(cloud_channel, kStamp, dds::encodeCdr(cloud(false, 8)));
     mcap.close();
   }
+  fs::create_directories(out / "fuzz_db3");
+  writeDb3(out / "fuzz_db3" / "small.db3",
+           {{"/imu", "sensor_msgs/msg/Imu", dds::encodeCdr(imu())},
+            {"/points", "sensor_msgs/msg/PointCloud2", dds::encodeCdr(cloud(false, 8))}});
   std::cout << "seeds written to " << out.string() << "\n";
   return 0;
 }
