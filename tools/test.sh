@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds stlio (Release, with tests) and runs every test, then
 # every test again under ASan + UBSan and the daemon's pipeline tests under TSan (clang builds in
-# build-sanitize-*/, tools/sanitize.sh).
+# build-sanitize-*/, tools/sanitize.sh), then a short run of every fuzz target (tools/fuzz.sh,
+# STLIO_FUZZ_SECONDS each, default 10; a finding fails the run).
 # Usage: bash tools/test.sh            (BUILD_DIR defaults to build/)
 #        STLIO_SANITIZERS=0 bash tools/test.sh   (the Release tests only: a quick local check)
 set -euo pipefail
@@ -20,4 +21,5 @@ ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
 if [ "${STLIO_SANITIZERS:-1}" != 0 ]; then
   bash "$here/tools/sanitize.sh" address,undefined
   bash "$here/tools/sanitize.sh" thread
+  bash "$here/tools/fuzz.sh" "${STLIO_FUZZ_SECONDS:-10}"
 fi
