@@ -39,8 +39,13 @@ echo "demo: daemon outputs in $out/rec (state files in $out/state, plot: $out/tr
 python3 - "$out/eval.json" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
-t, l = e["trajectory"], e["labels"]
-print(f"demo: accuracy: ATE {t['ate_m']['rmse'] * 1000:.1f} mm RMSE ({t['ate_percent_of_path']:.3f} % "
-      f"of the {t['path_length_m']:.0f} m path), dynamic points SA {l['sa'] * 100:.1f} % "
-      f"DA {l['da'] * 100:.1f} % HA {l['ha'] * 100:.1f} %")
+t, l = e.get("trajectory", {}), e.get("labels", {})
+parts = []
+if t.get("status") == "ok":
+    parts.append(f"ATE {t['ate_m']['rmse'] * 1000:.1f} mm RMSE ({t['ate_percent_of_path']:.3f} % "
+                 f"of the {t['path_length_m']:.0f} m path)")
+if l.get("status") == "ok":
+    parts.append(f"dynamic points SA {l['sa'] * 100:.1f} % DA {l['da'] * 100:.1f} % "
+                 f"HA {l['ha'] * 100:.1f} %")
+print("demo: accuracy: " + (", ".join(parts) if parts else "not evaluated (see the table above)"))
 PY

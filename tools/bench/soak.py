@@ -227,13 +227,14 @@ def main(argv):
           f"{ab.fmt(peak_after, '.0f')} | {ab.fmt(final, '.0f')} | {ab.fmt(growth, '.1f')} % |")
     print(f"RSS median, first minute after the warm-up {ab.fmt(first_minute, '.0f')} MB, last "
           f"minute {ab.fmt(last_minute, '.0f')} MB: {ab.fmt(median_growth, '.1f')} %")
+    def memory_text(m):  # MB figures, then the snapshot count
+        mb = ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in m.items() if k != "snapshots")
+        return mb + f"; map snapshots published {m.get('snapshots')}"
     warm = next((m for t, m in components if m and t >= t0), None)
     if warm:
-        print("stliod after the warm-up, MB: " +
-              ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in warm.items()))
+        print("stliod after the warm-up, MB: " + memory_text(warm))
     if c.get("memory_mb"):
-        print("stliod at its stop, MB: " +
-              ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in c["memory_mb"].items()))
+        print("stliod at its stop, MB: " + memory_text(c["memory_mb"]))
     return 0 if accounted and daemon_code == 0 and replay.returncode == 0 else 1
 
 
