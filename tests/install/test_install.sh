@@ -92,7 +92,8 @@ if code != 0:
 if record.wait(timeout=30) != 0:
     sys.exit("installed stlio-record failed: " + open(work + "/record.log").read())
 poses = open(work + "/rec/trajectory.tum").read().splitlines()
-# 5 s at 10 Hz, the first second initialising: the recorder saw the odometry of the rest.
+# 5 s at 10 Hz is 50 scans, each with odometry once the filter has initialised (50 here): the
+# bound leaves room for a slower start, not for a daemon that publishes none.
 if len(poses) < 35:
     sys.exit(f"the recorder got {len(poses)} odometry messages: " + open(log_path).read())
 print(f"installed stliod: READY, {len(poses)} poses published and recorded")
