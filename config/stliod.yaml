@@ -21,6 +21,7 @@ queues:
   outputs: 64
 max_lag: 0.5                    # s behind the input before scans are dropped (drop newest)
 status_period: 1.0
-snapshot_period: 30.0              # s between map snapshots while a snapshot reader is matched (and one for each that joins)
+snapshot_period: 30.0           # s between map snapshots while a snapshot reader is matched (and one for each that joins);
+                                # the map's copy for them is dropped this long after the last one left
 delta_history: 200
 state_dir: ""                   # empty: no state files (the systemd unit passes --state-dir)

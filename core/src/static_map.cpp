@@ -402,6 +402,20 @@ MapSnapshot StaticMap::snapshot() const {
                     });
 }
 
+MapSnapshot StaticMap::unorderedCopy() const {
+  const Impl& m = *impl_;
+  MapSnapshot s;
+  s.version = m.version;
+  s.resolution = config_.resolution;
+  s.removal_voxel = config_.removal_voxel;
+  s.points.reserve(m.points());
+  // About 35 ns a point here, nearly all of it the first touch of the new buffer's pages.
+  for (const Impl::Shard& shard : m.shards)
+    for (const Impl::Region& r : shard.slots)  // a free slot holds no points
+      s.points.insert(s.points.end(), r.points.begin(), r.points.end());
+  return s;
+}
+
 uint64_t StaticMap::version() const { return impl_->version; }
 size_t StaticMap::size() const { return impl_->points(); }
 

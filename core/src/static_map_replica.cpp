@@ -43,6 +43,8 @@ struct StaticMapReplica::Impl {
 
 StaticMapReplica::StaticMapReplica() : impl_(std::make_unique<Impl>()) {}
 StaticMapReplica::~StaticMapReplica() = default;
+StaticMapReplica::StaticMapReplica(StaticMapReplica&&) noexcept = default;
+StaticMapReplica& StaticMapReplica::operator=(StaticMapReplica&&) noexcept = default;
 
 void StaticMapReplica::reset(const MapSnapshot& snapshot) {
   if (!(snapshot.removal_voxel > 0))

@@ -87,6 +87,10 @@ void DdsPublisher::onStatus(const dds::StatusMessage& status) {
   tryWrite(status_, s);
 }
 
+void DdsPublisher::onMapCopy(MapCopy&& copy) { map_->addCopy(std::move(copy)); }
+
+uint64_t DdsPublisher::mapCopyRequests() const { return map_->copyRequests(); }
+
 uint64_t DdsPublisher::snapshotsPublished() const { return map_->snapshotsPublished(); }
 
 uint64_t DdsPublisher::mapCopyBytes() const { return map_->replicaBytes(); }

@@ -42,7 +42,8 @@ struct RawCloud {
   }
 };
 
-using Output = std::variant<PoseOutput, ScanOutput>;  // what the estimator hands the publisher
+// What the estimator hands the publisher.
+using Output = std::variant<PoseOutput, ScanOutput, MapCopy>;
 
 struct DecodedScan {
   ScanOutput output;         // everything but the result
@@ -140,8 +141,10 @@ struct Pipeline::Impl {
         heartbeat_ns[1] = nowNs();  // progress, not loop turns: overload is not a hang
         takeInputs(lio, in_flight);
         sampleMemory(lio, false);  // an estimator that is behind never idles
+        serveMapCopy(lio);
       }
       emitUndecodedFront(in_flight);
+      serveMapCopy(lio);
       if (upstream_done && !accepting && imu_queue.size_approx() == 0 &&
           scan_queue.size_approx() == 0)
         break;
@@ -154,6 +157,7 @@ struct Pipeline::Impl {
       emit(std::move(in_flight.front()));
       in_flight.pop_front();
     }
+    emit(MapCopy{lio.staticMap().unorderedCopy(), true});
     estimate_done = true;
     publish_wake.signal();
   }
@@ -170,6 +174,16 @@ struct Pipeline::Impl {
     memory_long_term = m.long_term_map;
     memory_window = m.temporal_window;
     memory_static = m.static_map;
+  }
+
+  // A copy of the static map for each new request of the sink: a plain copy of its points (70 ms
+  // at 2 M points here, right after a scan: at 10 Hz within the idle time before the next), asked
+  // for only when a reader of the whole map has come and no copy is held.
+  void serveMapCopy(const Lio& lio) {
+    const uint64_t requests = sink.mapCopyRequests();
+    if (requests == map_copies_served) return;
+    map_copies_served = requests;
+    emit(MapCopy{lio.staticMap().unorderedCopy(), false});
   }
 
   // Moves the queued IMU samples and scans into the estimator; true when there were any.
@@ -268,8 +282,10 @@ struct Pipeline::Impl {
       while (output_queue.try_dequeue(out)) {
         if (PoseOutput* pose = std::get_if<PoseOutput>(&out))
           publishPose(*pose);
+        else if (ScanOutput* scan = std::get_if<ScanOutput>(&out))
+          publishOne(*scan);
         else
-          publishOne(std::get<ScanOutput>(out));
+          sink.onMapCopy(std::get<MapCopy>(std::move(out)));
         heartbeat_ns[2] = nowNs();
       }
       const SteadyTime now = Clock::now();
@@ -403,6 +419,7 @@ struct Pipeline::Impl {
   bool stopped = false;
   bool pose_seen = false;                      // estimator thread only
   int64_t last_stamp_before_pose = INT64_MIN;  // estimator thread only
+  uint64_t map_copies_served = 0;              // estimator thread only
   std::atomic<double> status_period, max_lag;  // reloadable
   std::atomic<int64_t> heartbeat_ns[3];
   // Input side: written by the callbacks and the decoder, read by the status report.

@@ -96,6 +96,22 @@ TEST_CASE("static map: a replica fed every delta holds exactly the map's snapsho
     requireSameSnapshot(late.snapshot(), map.snapshot());
     requireSameSnapshot(replica.snapshot(), map.snapshot());
   }
+
+  SECTION("a replica can start from the map's unordered copy as well") {
+    const MapSnapshot copy = map.unorderedCopy();
+    const MapSnapshot canonical = map.snapshot();
+    CHECK(copy.version == canonical.version);
+    CHECK(copy.removal_voxel == canonical.removal_voxel);
+    REQUIRE(copy.points.size() == canonical.points.size());
+    CHECK(copy.points != canonical.points);  // not sorted: the test would show nothing
+    StaticMapReplica late;
+    late.reset(copy);
+    requireSameSnapshot(late.snapshot(), canonical);
+    const Scans more = randomScans(10, 14);
+    for (size_t k = 0; k < more.statics.size(); ++k)
+      late.apply(map.update(more.statics[k], more.dynamics[k]));
+    requireSameSnapshot(late.snapshot(), map.snapshot());
+  }
 }
 
 TEST_CASE("static map: a version gap throws and leaves the replica unchanged") {

@@ -234,6 +234,66 @@ TEST_CASE("snapshots go to readers only: none while nobody listens, one at once 
   CHECK(log.find("; map snapshots 1\n") != std::string::npos);
 }
 
+TEST_CASE("the map copy is held only while a snapshot reader is about") {
+  // At real time (8 s): a reader comes, leaves, and another comes while the daemon runs.
+  LiveDaemon live("copy_on_demand", 76, "snapshot_period: 1.0\nstatus_period: 0.1\n");
+  std::atomic<int64_t> copy_bytes{-1};  // as the latest status gives it
+  dds::Reader<dds::StatusMessage> status(live.participant, "rt/stlio/status", dds::reliableQos(),
+                                         [&](dds::StatusMessage&& s) {
+                                           for (const dds::MemoryUse& m : s.memory)
+                                             if (m.component == "static_map_copy")
+                                               copy_bytes = static_cast<int64_t>(m.bytes);
+                                         });
+  std::vector<std::string> args = replayArgs(live.bag, live.domain);
+  args[2] = "--rate=1";  // instead of --fast
+  BackgroundProcess replay(args, live.dir + "/replay.log");
+  REQUIRE(waitUntil([&] { return live.scans.load() >= 15; }, 30));
+  CHECK(copy_bytes.load() == 0);  // nobody asked for the map
+  const auto snapshotOf = [&](dds::Reader<dds::MapSnapshotMessage>& reader) {
+    std::vector<dds::MapSnapshotMessage> got;
+    waitUntil(
+        [&] {
+          for (auto& s : reader.take()) got.push_back(std::move(s));
+          return !got.empty();
+        },
+        5);
+    return got;
+  };
+  {
+    dds::Reader<dds::MapSnapshotMessage> first(live.participant, "rt/stlio/map_snapshot",
+                                               dds::latchedQos(1));
+    const auto got = snapshotOf(first);
+    REQUIRE(!got.empty());
+    CHECK(got.back().snapshot.points.size() > 1000);
+    CHECK(waitUntil([&] { return copy_bytes.load() > 0; }, 2));
+  }
+  // Gone 1 s of scan time after its reader: its memory back.
+  CHECK(waitUntil([&] { return copy_bytes.load() == 0; }, 4));
+  const int scans_at_second_join = live.scans.load();
+  CHECK(scans_at_second_join < 70);  // the replay is still on: the test saw what it meant to
+  // The next reader gets a copy made anew, and with the deltas after it, the daemon's final map.
+  dds::Reader<dds::MapDeltaMessage> deltas(live.participant, "rt/stlio/map_delta",
+                                           dds::latchedQos(1000));
+  dds::Reader<dds::MapSnapshotMessage> second(live.participant, "rt/stlio/map_snapshot",
+                                              dds::latchedQos(1));
+  record::MapFollower follower;
+  const auto got = snapshotOf(second);
+  REQUIRE(!got.empty());
+  for (const auto& s : got) follower.addSnapshot(s.snapshot);
+  CHECK(waitUntil([&] { return copy_bytes.load() > 0; }, 2));
+  CHECK(replay.wait() == 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  live.daemon.signal(SIGTERM);
+  REQUIRE(live.daemon.wait() == 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  for (auto& d : deltas.take()) follower.addDelta(d.delta);
+  for (auto& s : second.take()) follower.addSnapshot(s.snapshot);
+  const std::string log = live.daemon.log();
+  INFO(log);
+  REQUIRE(follower.synchronised());
+  CHECK(follower.snapshot().points == pcdPoints(live.dir + "/state/static_map.pcd"));
+}
+
 TEST_CASE("killing the replay mid-run and restarting it ends cleanly") {
   LiveDaemon live("replay_restart", 63);
   const std::string &dir = live.dir, &bag = live.bag;

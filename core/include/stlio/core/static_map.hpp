@@ -74,6 +74,10 @@ class StaticMap {
                   const std::vector<Eigen::Vector3d>& dynamic_points);
 
   MapSnapshot snapshot() const;
+  // The same points, grouped by region in storage order instead of sorted (each region's in the
+  // order added): a plain copy, for StaticMapReplica::reset, which needs no more; half the time
+  // of snapshot(), which sorts.
+  MapSnapshot unorderedCopy() const;
   uint64_t version() const;
   size_t size() const;
   size_t refusedPoints() const;     // at the cap, ever
@@ -90,11 +94,14 @@ class StaticMap {
 
 // The consumer's side: rebuilds the map from deltas alone. apply() throws std::runtime_error on
 // a version gap (a lost delta) or a change of removal voxel, leaving the replica unchanged;
-// reset() starts over from a snapshot (a late joiner).
+// reset() starts over from a snapshot (a late joiner) or from StaticMap::unorderedCopy(): any
+// order in which each region's points keep the order they were added in.
 class StaticMapReplica {
  public:
   StaticMapReplica();
   ~StaticMapReplica();
+  StaticMapReplica(StaticMapReplica&&) noexcept;
+  StaticMapReplica& operator=(StaticMapReplica&&) noexcept;
   void reset(const MapSnapshot& snapshot);
   void apply(const MapDelta& delta);
   MapSnapshot snapshot() const;  // same canonical order as StaticMap::snapshot()

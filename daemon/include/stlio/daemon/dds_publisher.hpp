@@ -2,9 +2,10 @@
 // The pipeline's sink on DDS: per scan, odometry (when there is a pose), then the map delta, then
 // the labels (last, so that a subscriber holding the labels of a scan already has the rest);
 // full static-map snapshots for snapshot readers, when one joins and every `snapshot_period`
-// (built on a thread of its own, from the map rebuilt from the deltas: what every subscriber
-// holds; map_snapshots.hpp), and status as the pipeline reports it.
-// It keeps the trajectory; the state files are written from it and the map at shutdown.
+// (built on a thread of its own, from a copy of the map that follows the deltas, held while
+// snapshot readers are about; map_snapshots.hpp), and status as the pipeline reports it.
+// It keeps the trajectory; the state files are written from it and the estimator's final map
+// at shutdown.
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@ class DdsPublisher : public ScanSink {
   void onPose(const PoseOutput& pose, SteadyTime now) override;  // the odometry, at once
   void onScan(const ScanOutput& output, SteadyTime now) override;
   void onStatus(const dds::StatusMessage& status) override;
+  void onMapCopy(MapCopy&& copy) override;
+  uint64_t mapCopyRequests() const override;  // asked for by the snapshot thread
 
   // After the pipeline stopped: the state folder's files, written as stlio-run writes its
   // folder (temporary names renamed once all are complete), so a reader never sees half a
@@ -33,7 +36,7 @@ class DdsPublisher : public ScanSink {
   void writeStateFiles(const std::string& dir);
   uint64_t writeFailures() const { return write_failures_; }
   uint64_t snapshotsPublished() const;
-  uint64_t mapCopyBytes() const;  // the map rebuilt from the deltas (StaticMapReplica)
+  uint64_t mapCopyBytes() const;  // the copy that follows the deltas; 0 while none is held
   const std::string& lastWriteError() const { return last_write_error_; }
 
  private:

@@ -79,14 +79,27 @@ struct ScanOutput {
   double pose_latency_ms = 0;
 };
 
+// A copy of the whole static map (StaticMap::unorderedCopy) at its version then, handed to the
+// sink in order with the scans: it holds the deltas of every ScanOutput before it, and possibly
+// of some after it (their versions are at most its own).
+struct MapCopy {
+  MapSnapshot map;
+  bool final = false;  // the estimator's last word: the map as the run ends
+};
+
 // Called on the publish thread only, in scan order: a scan's onPose() (when it has a pose)
-// before its onScan().
+// before its onScan(); onMapCopy() when asked for, and once at the end (final).
 class ScanSink {
  public:
   virtual ~ScanSink() = default;
   virtual void onPose(const PoseOutput& /*pose*/, SteadyTime /*now*/) {}
   virtual void onScan(const ScanOutput& output, SteadyTime now) = 0;
   virtual void onStatus(const dds::StatusMessage& status) = 0;
+  virtual void onMapCopy(MapCopy&& /*copy*/) {}
+  // The exception: read by the estimator's thread (so thread-safe), after each scan and while
+  // it idles (at least every 0.1 s). A sink raises it to ask for a copy of the map: each new
+  // value gets one onMapCopy(), of the map as the estimator has it then.
+  virtual uint64_t mapCopyRequests() const { return 0; }
 };
 
 class Pipeline {
