@@ -37,6 +37,7 @@ if(STLIO_SANITIZE)
 endif()
 
 include(cmake/arch.cmake)
+include(cmake/allocator.cmake)
 
 # Warnings as errors for project code only: third-party headers are included as SYSTEM.
 add_library(stlio_warnings INTERFACE)

@@ -16,7 +16,7 @@ add_library(stlio_daemon STATIC
 )
 target_include_directories(stlio_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(stlio_daemon PUBLIC stlio_dds stlio_run stlio_core Threads::Threads
+target_link_libraries(stlio_daemon PUBLIC stlio_dds stlio_run stlio_core Threads::Threads stlio_allocator
                                    PRIVATE stlio_yaml stlio_warnings)
 
 add_executable(stliod stliod_main.cpp)

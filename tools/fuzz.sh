@@ -3,7 +3,7 @@
 # while. Usage: bash tools/fuzz.sh [SECONDS_PER_TARGET] [TARGET ...]
 #   SECONDS_PER_TARGET  default 60; the documented long run is 600 (10 min per target)
 #   TARGET              fuzz_pointcloud2 fuzz_livox fuzz_mcap fuzz_db3 fuzz_ros1_bag
-#                       fuzz_run_config (default: all)
+#                       fuzz_run_config fuzz_daemon_config (default: all)
 # The corpus grows in $STLIO_FUZZ_DIR (default out/fuzz/corpus/TARGET, seeded by fuzz_seeds and
 # the shipped sensor configs) and is kept between runs; a crash leaves its input in
 # out/fuzz/crashes/ and ends the script with status 1. Prints execs and coverage per target.
@@ -13,7 +13,8 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(fuzz_pointcloud2 fuzz_livox fuzz_mcap fuzz_db3 fuzz_ros1_bag fuzz_run_config)
+  targets=(fuzz_pointcloud2 fuzz_livox fuzz_mcap fuzz_db3 fuzz_ros1_bag fuzz_run_config
+    fuzz_daemon_config)
 fi
 build=${BUILD_DIR:-$here/build-fuzz}
 work=${STLIO_FUZZ_DIR:-$here/out/fuzz}
@@ -34,6 +35,11 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   if [ -d "$work/seeds/$t" ]; then cp -n "$work/seeds/$t"/* "$corpus"/ 2> /dev/null || true; fi
   if [ "$t" = fuzz_run_config ]; then cp -n "$here"/config/sensors/*.yaml "$corpus"/; fi
+  if [ "$t" = fuzz_daemon_config ]; then
+    for f in "$here"/config/stliod.yaml "$here"/config/demo/stliod.yaml "$here"/config/drivers/*.yaml; do
+      cp -n "$f" "$corpus/$(basename "$(dirname "$f")")-$(basename "$f")"
+    done
+  fi
   log="$work/$t.log"
   # Bag and cloud inputs are larger than libFuzzer's default 4 kB.
   if "$build/tests/fuzz/$t" "$corpus" -max_total_time="$seconds" -max_len=65536 -timeout=20 \

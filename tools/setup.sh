@@ -10,7 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   # core and daemon libraries
   libeigen3-dev libpcl-dev libyaml-cpp-dev libspdlog-dev libfmt-dev robin-map-dev
-  libreaderwriterqueue-dev libtbb-dev libcli11-dev libsystemd-dev nlohmann-json3-dev
+  libreaderwriterqueue-dev libtbb-dev libcli11-dev libsystemd-dev nlohmann-json3-dev libjemalloc-dev
   cyclonedds-dev cyclonedds-tools
   # recordings: ROS 1 bags without ROS, ROS 2 MCAP compression
   librosbag-storage-dev libroslz4-dev libsensor-msgs-dev libnav-msgs-dev libzstd-dev liblz4-dev libbz2-dev

@@ -54,17 +54,10 @@ void readQueues(StrictMap m, QueueConfig& q) {
   m.finish();
 }
 
-std::string readText(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("cannot read the " + what + " '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
-DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& origin) {
+DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& origin,
+                               const SensorLoader& load_sensor) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -79,7 +72,7 @@ DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& 
   const std::filesystem::path base = std::filesystem::path(origin).parent_path();
   const std::filesystem::path sensor_path(sensor);
   c.sensor_path = (sensor_path.is_absolute() ? sensor_path : base / sensor_path).string();
-  c.sensor = run::loadRunConfig(c.sensor_path);
+  c.sensor = load_sensor(c.sensor_path);
   readDds(m.child("dds"), c.dds);
   readQueues(m.child("queues"), c.queues);
   c.max_lag = m.positive("max_lag", c.max_lag);
@@ -96,7 +89,7 @@ DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& 
 }
 
 DaemonConfig loadDaemonConfig(const std::string& path) {
-  return parseDaemonConfig(readText(path, "daemon config"), path);
+  return parseDaemonConfig(run::readConfigFile(path, "daemon config"), path);
 }
 
 }  // namespace stlio::daemon

@@ -16,6 +16,10 @@
 #endif
 #ifdef STLIO_SANITIZER_ALLOCATOR
 #include <sanitizer/allocator_interface.h>
+#elif defined(STLIO_WITH_JEMALLOC)
+#include <jemalloc/jemalloc.h>
+
+#include <string>
 #endif
 
 namespace stlio::daemon {
@@ -30,12 +34,36 @@ uint64_t residentBytes() {
 uint64_t heapInUseBytes() {
 #ifdef STLIO_SANITIZER_ALLOCATOR
   return __sanitizer_get_current_allocated_bytes();
+#elif defined(STLIO_WITH_JEMALLOC)
+  uint64_t epoch = 1;  // jemalloc's statistics are as of the last epoch: move it on first
+  size_t size = sizeof(epoch);
+  mallctl("epoch", &epoch, &size, &epoch, size);
+  size_t allocated = 0;
+  size = sizeof(allocated);
+  return mallctl("stats.allocated", &allocated, &size, nullptr, 0) == 0 ? allocated : 0;
 #else
   const struct mallinfo2 m = mallinfo2();  // sums every arena (glibc 2.33+)
   return m.uordblks + m.hblkhd;
 #endif
 }
 
-void releaseFreeMemory() { malloc_trim(0); }
+void releaseFreeMemory() {
+#ifdef STLIO_SANITIZER_ALLOCATOR
+  // The sanitizer's allocator keeps its own quarantine: nothing to ask of it.
+#elif defined(STLIO_WITH_JEMALLOC)
+  static const std::string purge_all = "arena." + std::to_string(MALLCTL_ARENAS_ALL) + ".purge";
+  mallctl(purge_all.c_str(), nullptr, nullptr, nullptr, 0);
+#else
+  malloc_trim(0);
+#endif
+}
+
+bool freedPagesStayResident() {
+#if defined(STLIO_WITH_JEMALLOC) && !defined(STLIO_SANITIZER_ALLOCATOR)
+  return false;
+#else
+  return true;
+#endif
+}
 
 }  // namespace stlio::daemon

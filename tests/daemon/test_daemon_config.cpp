@@ -78,6 +78,16 @@ TEST_CASE("daemon config errors name the key") {
                     Contains("/nonexistent/stliod.yaml"));
   CHECK_THROWS_WITH(daemon::loadDaemonConfig(writeConfig("list.yaml", "- a\n- b\n")),
                     Contains("map"));
+  // Not regular files: refused at once, not read (/dev/zero would never end).
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig("/dev/zero"),
+                    Contains("/dev/zero") && Contains("not a regular file"));
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(writeConfig("zero.yaml", "sensor: /dev/zero\n")),
+                    Contains("/dev/zero") && Contains("not a regular file"));
+  const fs::path folder = fs::path(writeConfig("x.yaml", "")).parent_path();
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(folder.string()), Contains("not a regular file"));
+  const std::string big =
+      writeConfig("big.yaml", "sensor: " + sensor() + "\n" + std::string(2 << 20, '#') + "\n");
+  CHECK_THROWS_WITH(daemon::loadDaemonConfig(big), Contains("1 MB"));
 }
 
 TEST_CASE("every driver config of config/drivers loads, with its points type and topics") {

@@ -14,6 +14,9 @@ stlio_fuzz_target(fuzz_db3 fuzz_ros2_bag.cpp stlio_io)
 target_compile_definitions(fuzz_db3 PRIVATE FUZZ_DB3)
 stlio_fuzz_target(fuzz_ros1_bag fuzz_ros1_bag.cpp stlio_io)
 stlio_fuzz_target(fuzz_run_config fuzz_run_config.cpp stlio_run)
+stlio_fuzz_target(fuzz_daemon_config fuzz_daemon_config.cpp stlio_daemon)
+target_compile_definitions(fuzz_daemon_config PRIVATE
+  STLIO_FUZZ_SENSOR_CONFIG="${PROJECT_SOURCE_DIR}/config/sensors/vlp16.yaml")
 
 add_executable(fuzz_seeds fuzz_seeds.cpp)
 # The .db3 seed is written with sqlite3 itself.

@@ -30,4 +30,5 @@ target_link_libraries(stlio_run
   PRIVATE nlohmann_json::nlohmann_json stlio_warnings)
 
 add_executable(stlio-run stlio_run_main.cpp)
-target_link_libraries(stlio-run PRIVATE stlio_run CLI11::CLI11 TBB::tbb stlio_warnings stlio_cpu_check)
+target_link_libraries(stlio-run PRIVATE stlio_run CLI11::CLI11 TBB::tbb stlio_warnings stlio_cpu_check
+                                stlio_allocator)

@@ -4,6 +4,7 @@
 #include "stlio/run/run_config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -344,12 +345,27 @@ RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin
   return config;
 }
 
-RunConfig loadRunConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("cannot read config '" + path + "'");
-  std::stringstream text;
+std::string readConfigFile(const std::string& path, const std::string& what) {
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status))
+    throw ConfigError("cannot read the " + what + " '" + path + "': no such file");
+  if (!std::filesystem::is_regular_file(status))
+    throw ConfigError("the " + what + " '" + path + "' is not a regular file");
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  if (!error && bytes > kMaxBytes)
+    throw ConfigError("the " + what + " '" + path + "' is " + std::to_string(bytes) +
+                      " bytes: more than any config (1 MB)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("cannot read the " + what + " '" + path + "'");
+  std::ostringstream text;
   text << in.rdbuf();
-  return parseRunConfig(text.str(), path);
+  return text.str();
+}
+
+RunConfig loadRunConfig(const std::string& path) {
+  return parseRunConfig(readConfigFile(path, "sensor config"), path);
 }
 
 }  // namespace stlio::run

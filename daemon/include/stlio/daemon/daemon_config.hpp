@@ -3,6 +3,7 @@
 // of the offline runner (same file, same keys) plus the DDS side, the pipeline's queues and the
 // state folder. Parsed strictly: unknown keys and bad values are errors naming the key path.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "stlio/dds/points_endpoints.hpp"
@@ -47,8 +48,12 @@ struct DaemonConfig {
   std::string state_dir;          // where SIGTERM writes static_map.pcd and trajectory.tum
 };
 
-// `origin` names the text in messages and resolves a relative sensor path. Throws ConfigError.
-DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& origin);
+// `origin` names the text in messages and resolves a relative sensor path; `load_sensor` reads
+// the sensor YAML it names (a fuzzer gives its own: it must not open files of its choosing).
+// Throws ConfigError.
+using SensorLoader = std::function<run::RunConfig(const std::string& path)>;
+DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& origin,
+                               const SensorLoader& load_sensor = run::loadRunConfig);
 DaemonConfig loadDaemonConfig(const std::string& path);
 
 }  // namespace stlio::daemon

@@ -4,6 +4,8 @@
 
 namespace stlio::run {
 
+// glibc's malloc only (with jemalloc, cmake/allocator.cmake, this does nothing: jemalloc keeps
+// a scan's blocks for reuse and hands pages back after a decay of its own).
 // A scan's working vectors are hundreds of kB to a few MB each. By default glibc serves such
 // blocks with mmap and returns them on free, so every scan faults every page of them in again
 // (5 % of the estimator's time here); below this threshold they are reused from the heap
@@ -13,8 +15,10 @@ namespace stlio::run {
 // each new, larger one needed fresh heap space while the old one's stayed held (stliod's final
 // RSS after a 30 min soak: 889 MB then, 729 MB now).
 inline void keepFreedMemoryForReuse() {
+#ifndef STLIO_WITH_JEMALLOC
   mallopt(M_MMAP_THRESHOLD, 16 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
 }
 
 }  // namespace stlio::run

@@ -50,6 +50,10 @@ struct RunConfig {
 // `origin` names the text in error messages (a file path). Throws ConfigError.
 RunConfig parseRunConfig(const std::string& yaml_text, const std::string& origin);
 RunConfig loadRunConfig(const std::string& path);  // also ConfigError for an unreadable file
+// The text of a config file; ConfigError naming `what` and the path when it cannot be read, is
+// not a regular file (a directory, a device, a FIFO: /dev/zero would never end) or is larger
+// than any config (1 MB).
+std::string readConfigFile(const std::string& path, const std::string& what);
 
 const char* accelUnitName(AccelUnit unit);  // "m/s^2" or "g"
 // "off" / "sequential" / "joint"; throws ConfigError naming `where` otherwise.
