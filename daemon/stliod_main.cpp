@@ -128,7 +128,7 @@ int serve(const std::string& config_path, daemon::DaemonConfig config) {
   pipeline.stop();
   log("stopped: " + statusLine(pipeline.counters(), publisher));
   if (!config.state_dir.empty()) {
-    publisher.writeStateFiles(config.state_dir);
+    publisher.writeStateFiles();
     log("wrote " + config.state_dir + "/static_map.pcd and trajectory.tum");
   }
   return 0;

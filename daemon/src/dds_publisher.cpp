@@ -23,7 +23,11 @@ DdsPublisher::DdsPublisher(const dds::Participant& participant, const DaemonConf
       deltas_(participant, config.dds.topics.map_delta, dds::latchedQos(config.delta_history)),
       snapshots_(participant, config.dds.topics.map_snapshot, dds::latchedQos(1)),
       status_(participant, config.dds.topics.status, dds::reliableQos(5)),
-      map_(std::make_unique<MapSnapshots>(snapshots_, config.snapshot_period)) {}
+      map_(std::make_unique<MapSnapshots>(snapshots_, config.snapshot_period)) {
+  if (config.state_dir.empty()) return;
+  state_ = std::make_unique<run::OutputFolder>(config.state_dir);
+  trajectory_ = std::make_unique<io::TumWriter>(state_->partPath("trajectory.tum"));
+}
 
 DdsPublisher::~DdsPublisher() = default;
 
@@ -66,7 +70,15 @@ void DdsPublisher::onScan(const ScanOutput& out, SteadyTime) {
       delta.delta = r.map_delta;
       tryWrite(deltas_, delta);
       map_->add(delta, r.time);
-      trajectory_.push_back(run::toStampedPose(r));
+      if (trajectory_) {
+        try {
+          trajectory_->append(run::toStampedPose(r));
+          trajectory_->flush();  // one write a scan: a daemon killed leaves every pose sent
+        } catch (const std::exception& e) {  // a full disk: counted on status, the run goes on
+          ++write_failures_;
+          last_write_error_ = e.what();
+        }
+      }
     }
   } else {
     labels.facts.message = out.decode_error.empty() ? "no result from the estimator"
@@ -95,13 +107,12 @@ uint64_t DdsPublisher::snapshotsPublished() const { return map_->snapshotsPublis
 
 uint64_t DdsPublisher::mapCopyBytes() const { return map_->replicaBytes(); }
 
-void DdsPublisher::writeStateFiles(const std::string& dir) {
+void DdsPublisher::writeStateFiles() {
   map_->stop();
-  // The runner's output folder: .part files renamed only when all are complete.
-  run::OutputFolder folder(dir);
-  run::writeMapPcd(folder.partPath("static_map.pcd"), map_->map());
-  io::writeTum(folder.partPath("trajectory.tum"), trajectory_);
-  folder.commit();
+  if (!state_) return;
+  run::writeMapPcd(state_->partPath("static_map.pcd"), map_->map());
+  trajectory_->close();
+  state_->commit();
 }
 
 }  // namespace stlio::daemon

@@ -104,3 +104,14 @@ TEST_CASE("stliod refuses a bad config at start, naming the key, with exit statu
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("scanz") != std::string::npos);
 }
+
+TEST_CASE("stliod refuses a state folder it cannot write to, at start, naming it") {
+  const std::string dir = caseDir("bad_state_dir");
+  const std::string config = stlio::test::writeDaemonConfig(dir, sensor(), 79);
+  std::ofstream(dir + "/a_file") << "not a folder\n";
+  const auto r = stlio::eval::test::runProgram(
+      {STLIO_DAEMON_PROGRAM, "--config", config, "--state-dir", dir + "/a_file/state"}, dir);
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find(dir + "/a_file/state") != std::string::npos);
+  CHECK(r.err.find("ready:") == std::string::npos);  // before any input was taken
+}

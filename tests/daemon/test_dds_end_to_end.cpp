@@ -249,6 +249,8 @@ TEST_CASE("the map copy is held only while a snapshot reader is about") {
   BackgroundProcess replay(args, live.dir + "/replay.log");
   REQUIRE(waitUntil([&] { return live.scans.load() >= 15; }, 30));
   CHECK(copy_bytes.load() == 0);  // nobody asked for the map
+  // The trajectory goes to the state folder as it comes, not at the end.
+  CHECK(run::test::lines(live.dir + "/state/trajectory.tum.part").size() >= 5);
   const auto snapshotOf = [&](dds::Reader<dds::MapSnapshotMessage>& reader) {
     std::vector<dds::MapSnapshotMessage> got;
     waitUntil(

@@ -74,25 +74,42 @@ std::vector<StampedPose> readTum(const std::string& path) {
 }
 
 void writeTum(const std::string& path, const std::vector<StampedPose>& poses) {
-  std::string text;
-  text.reserve(poses.size() * 160);
-  for (const StampedPose& pose : poses) {
-    // Shortest representation that parses back to the same double; time in fixed notation so
-    // that plain readers (and eyes) see seconds.
-    appendNumber(text, pose.time, std::chars_format::fixed);
-    const Eigen::Quaterniond& q = pose.orientation;
-    for (double value :
-         {pose.position.x(), pose.position.y(), pose.position.z(), q.x(), q.y(), q.z(), q.w()}) {
-      text += ' ';
-      appendNumber(text, value, std::chars_format::general);
-    }
-    text += '\n';
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot create TUM trajectory '" + path + "'");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  TumWriter out(path);
+  for (const StampedPose& pose : poses) out.append(pose);
   out.close();
-  if (!out) throw std::runtime_error("error while writing TUM trajectory '" + path + "'");
+}
+
+TumWriter::TumWriter(const std::string& path)
+    : path_(path), out_(path, std::ios::binary | std::ios::trunc) {
+  if (!out_) throw std::runtime_error("cannot create TUM trajectory '" + path + "'");
+}
+
+void TumWriter::append(const StampedPose& pose) {
+  if (!out_.is_open()) throw std::runtime_error("TUM trajectory '" + path_ + "' is closed");
+  // Shortest representation that parses back to the same double; time in fixed notation so
+  // that plain readers (and eyes) see seconds.
+  line_.clear();
+  appendNumber(line_, pose.time, std::chars_format::fixed);
+  const Eigen::Quaterniond& q = pose.orientation;
+  for (double value :
+       {pose.position.x(), pose.position.y(), pose.position.z(), q.x(), q.y(), q.z(), q.w()}) {
+    line_ += ' ';
+    appendNumber(line_, value, std::chars_format::general);
+  }
+  line_ += '\n';
+  out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
+  if (!out_) throw std::runtime_error("error while writing TUM trajectory '" + path_ + "'");
+}
+
+void TumWriter::flush() {
+  out_.flush();
+  if (!out_) throw std::runtime_error("error while writing TUM trajectory '" + path_ + "'");
+}
+
+void TumWriter::close() {
+  if (!out_.is_open()) return;
+  out_.close();
+  if (!out_) throw std::runtime_error("error while writing TUM trajectory '" + path_ + "'");
 }
 
 }  // namespace stlio::io

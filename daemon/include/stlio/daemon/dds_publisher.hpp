@@ -4,8 +4,8 @@
 // full static-map snapshots for snapshot readers, when one joins and every `snapshot_period`
 // (built on a thread of its own, from a copy of the map that follows the deltas, held while
 // snapshot readers are about; map_snapshots.hpp), and status as the pipeline reports it.
-// It keeps the trajectory; the state files are written from it and the estimator's final map
-// at shutdown.
+// With a state folder it writes the trajectory there as the poses come (trajectory.tum.part),
+// and the estimator's final map at shutdown, when both files get their names.
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,12 +15,18 @@
 #include "stlio/dds/endpoint.hpp"
 #include "stlio/io/tum.hpp"
 
+namespace stlio::run {
+class OutputFolder;
+}  // namespace stlio::run
+
 namespace stlio::daemon {
 
 class MapSnapshots;
 
 class DdsPublisher : public ScanSink {
  public:
+  // Throws run::OutputError naming the state folder (config.state_dir) when files cannot be
+  // made in it: stliod stops before it takes any input.
   DdsPublisher(const dds::Participant& participant, const DaemonConfig& config);
   ~DdsPublisher() override;
 
@@ -30,10 +36,10 @@ class DdsPublisher : public ScanSink {
   void onMapCopy(MapCopy&& copy) override;
   uint64_t mapCopyRequests() const override;  // asked for by the snapshot thread
 
-  // After the pipeline stopped: the state folder's files, written as stlio-run writes its
-  // folder (temporary names renamed once all are complete), so a reader never sees half a
-  // file. Throws std::runtime_error naming the folder or file.
-  void writeStateFiles(const std::string& dir);
+  // After the pipeline stopped, with a state folder: its files, as stlio-run writes its folder
+  // (temporary names renamed once all are complete), so a reader never sees half a file. Throws
+  // std::runtime_error naming the folder or file.
+  void writeStateFiles();
   uint64_t writeFailures() const { return write_failures_; }
   uint64_t snapshotsPublished() const;
   uint64_t mapCopyBytes() const;  // the copy that follows the deltas; 0 while none is held
@@ -50,7 +56,8 @@ class DdsPublisher : public ScanSink {
   dds::Writer<dds::MapSnapshotMessage> snapshots_;
   dds::Writer<dds::StatusMessage> status_;
   std::unique_ptr<MapSnapshots> map_;  // the map from the deltas, and its snapshots
-  std::vector<io::StampedPose> trajectory_;
+  std::unique_ptr<run::OutputFolder> state_;  // none without a state folder
+  std::unique_ptr<io::TumWriter> trajectory_;  // its trajectory.tum.part
   uint64_t write_failures_ = 0;
   std::string last_write_error_;
 };

@@ -2,6 +2,7 @@
 // TUM trajectory files: one `t x y z qx qy qz qw` line per pose.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,5 +20,20 @@ struct StampedPose {
 std::vector<StampedPose> readTum(const std::string& path);
 // Writes with enough digits to round-trip doubles (time in s with ns resolution).
 void writeTum(const std::string& path, const std::vector<StampedPose>& poses);
+
+// The same file written pose by pose, as they come: a long run's trajectory is not held in
+// memory. Each method throws std::runtime_error naming the file.
+class TumWriter {
+ public:
+  explicit TumWriter(const std::string& path);  // created, or emptied
+  void append(const StampedPose& pose);
+  void flush();  // what is appended is in the file (a process killed later leaves it)
+  void close();  // flushed and closed; append() after it throws
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  std::string line_;  // reused
+};
 
 }  // namespace stlio::io
