@@ -127,7 +127,7 @@ void MapSnapshots::serve(double pose_time) {
     }
     trim = true;
   }
-  if (!trim && (!freedPagesStayResident() || pose_time - last_trim_time_ < kTrimPeriod)) return;
+  if (!trim && (!periodicTrimHelps() || pose_time - last_trim_time_ < kTrimPeriod)) return;
   // A snapshot and its serialised sample (each the size of the map) or the dropped copy are
   // gone, and (glibc) the per-scan buffers come and go: hand the free pages back, on this
   // low-priority thread, after each snapshot or drop and (glibc) at least every kTrimPeriod.

@@ -58,7 +58,7 @@ void releaseFreeMemory() {
 #endif
 }
 
-bool freedPagesStayResident() {
+bool periodicTrimHelps() {
 #if defined(STLIO_WITH_JEMALLOC) && !defined(STLIO_SANITIZER_ALLOCATOR)
   return false;
 #else

@@ -18,11 +18,11 @@ uint64_t heapInUseBytes();
 // large buffer went (a snapshot), off the per-scan path: it takes each arena's lock in turn.
 void releaseFreeMemory();
 
-// Whether freed pages stay resident until releaseFreeMemory(): glibc's do (a large transient
-// buffer, once freed, stays in the arena of the thread that made it, so the resident set drifts
-// up with the largest buffers seen unless trimmed now and then); jemalloc hands them back on
-// its own, some seconds after their last use, and a periodic purge would only fault them in
-// again.
-bool freedPagesStayResident();
+// Whether releaseFreeMemory() now and then keeps the resident set down: with glibc it does (a
+// large transient buffer, once freed, stays in the arena of the thread that made it, and the
+// resident set drifts up with the largest buffers seen); jemalloc reuses its freed extents by
+// size class, so the resident set stays at the working set's high-water mark, and a periodic
+// purge would only fault the per-scan buffers in again (run/malloc_tuning.hpp).
+bool periodicTrimHelps();
 
 }  // namespace stlio::daemon
