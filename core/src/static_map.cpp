@@ -409,7 +409,7 @@ MapSnapshot StaticMap::unorderedCopy() const {
   s.resolution = config_.resolution;
   s.removal_voxel = config_.removal_voxel;
   s.points.reserve(m.points());
-  // About 35 ns a point here, nearly all of it the first touch of the new buffer's pages.
+  // About 40 ns a point here, nearly all of it the first touch of the new buffer's pages.
   for (const Impl::Shard& shard : m.shards)
     for (const Impl::Region& r : shard.slots)  // a free slot holds no points
       s.points.insert(s.points.end(), r.points.begin(), r.points.end());

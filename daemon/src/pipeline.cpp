@@ -176,9 +176,9 @@ struct Pipeline::Impl {
     memory_static = m.static_map;
   }
 
-  // A copy of the static map for each new request of the sink: a plain copy of its points (70 ms
-  // at 2 M points here, right after a scan: at 10 Hz within the idle time before the next), asked
-  // for only when a reader of the whole map has come and no copy is held.
+  // A copy of the static map for each new request of the sink: a plain copy of its points (115 ms
+  // at 3 M points here, right after a scan), asked for only when a reader of the whole map has
+  // come and no copy is held.
   void serveMapCopy(const Lio& lio) {
     const uint64_t requests = sink.mapCopyRequests();
     if (requests == map_copies_served) return;
