@@ -1,8 +1,6 @@
 #include "stlio/daemon/daemon_config.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "stlio/yaml/strict_map.hpp"
 

@@ -3,6 +3,7 @@
 #include "map_snapshots.hpp"
 #include "stlio/dds/dds_error.hpp"
 #include "stlio/dds/scan_facts.hpp"
+#include "stlio/io/tum.hpp"
 #include "stlio/run/odometry_output.hpp"
 #include "stlio/run/output_folder.hpp"
 #include "stlio/run/scan_outputs.hpp"

@@ -59,8 +59,8 @@ void releaseFreeMemory() {
 }
 
 bool periodicTrimHelps() {
-#if defined(STLIO_WITH_JEMALLOC) && !defined(STLIO_SANITIZER_ALLOCATOR)
-  return false;
+#if defined(STLIO_WITH_JEMALLOC) || defined(STLIO_SANITIZER_ALLOCATOR)
+  return false;  // releaseFreeMemory() is for the one-off large frees (or does nothing)
 #else
   return true;
 #endif

@@ -8,13 +8,14 @@
 // and the estimator's final map at shutdown, when both files get their names.
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "stlio/daemon/daemon_config.hpp"
 #include "stlio/daemon/pipeline.hpp"
 #include "stlio/dds/endpoint.hpp"
-#include "stlio/io/tum.hpp"
 
+namespace stlio::io {
+class TumWriter;
+}  // namespace stlio::io
 namespace stlio::run {
 class OutputFolder;
 }  // namespace stlio::run
@@ -55,8 +56,8 @@ class DdsPublisher : public ScanSink {
   dds::Writer<dds::MapDeltaMessage> deltas_;
   dds::Writer<dds::MapSnapshotMessage> snapshots_;
   dds::Writer<dds::StatusMessage> status_;
-  std::unique_ptr<MapSnapshots> map_;  // the map from the deltas, and its snapshots
-  std::unique_ptr<run::OutputFolder> state_;  // none without a state folder
+  std::unique_ptr<MapSnapshots> map_;          // the map from the deltas, and its snapshots
+  std::unique_ptr<run::OutputFolder> state_;   // none without a state folder
   std::unique_ptr<io::TumWriter> trajectory_;  // its trajectory.tum.part
   uint64_t write_failures_ = 0;
   std::string last_write_error_;
