@@ -263,7 +263,7 @@ struct StaticMap::Impl {
     // The point that last crowded one out, or was last kept: in the ring-major order of a scan
     // (StaticMapping) it is mostly within `spacing` of the next point too, and then spares the
     // search (the test is whether any kept point is that close: the answer is the same).
-    Eigen::Vector3f witness;
+    Eigen::Vector3f witness = Eigen::Vector3f::Zero();
     bool has_witness = false;
     for (const uint32_t i : shard.offered) {
       const Eigen::Vector3f f = (*offered)[i].cast<float>();

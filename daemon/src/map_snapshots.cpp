@@ -10,7 +10,6 @@
 namespace stlio::daemon {
 namespace {
 constexpr int kSnapshotNice = 10;
-constexpr double kTrimPeriod = 5.0;  // s of scan time between trims at the most (glibc)
 }  // namespace
 
 MapSnapshots::MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period)
@@ -127,10 +126,11 @@ void MapSnapshots::serve(double pose_time) {
     }
     trim = true;
   }
-  if (!trim && (!periodicTrimHelps() || pose_time - last_trim_time_ < kTrimPeriod)) return;
+  const double trim_period = trimPeriodSeconds();
+  if (!trim && (!(trim_period > 0) || pose_time - last_trim_time_ < trim_period)) return;
   // A snapshot and its serialised sample (each the size of the map) or the dropped copy are
   // gone, and (glibc) the per-scan buffers come and go: hand the free pages back, on this
-  // low-priority thread, after each snapshot or drop and (glibc) at least every kTrimPeriod.
+  // low-priority thread, after each snapshot or drop and at least every trimPeriodSeconds().
   last_trim_time_ = pose_time;
   releaseFreeMemory();
 }

@@ -58,11 +58,13 @@ void releaseFreeMemory() {
 #endif
 }
 
-bool periodicTrimHelps() {
-#if defined(STLIO_WITH_JEMALLOC) || defined(STLIO_SANITIZER_ALLOCATOR)
-  return false;  // releaseFreeMemory() is for the one-off large frees (or does nothing)
+double trimPeriodSeconds() {
+#if defined(STLIO_SANITIZER_ALLOCATOR)
+  return 0;  // releaseFreeMemory() does nothing
+#elif defined(STLIO_WITH_JEMALLOC)
+  return 60;
 #else
-  return true;
+  return 5;
 #endif
 }
 

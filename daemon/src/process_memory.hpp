@@ -18,11 +18,13 @@ uint64_t heapInUseBytes();
 // large buffer went (a snapshot), off the per-scan path: it takes each arena's lock in turn.
 void releaseFreeMemory();
 
-// Whether releaseFreeMemory() now and then keeps the resident set down: with glibc it does (a
-// large transient buffer, once freed, stays in the arena of the thread that made it, and the
-// resident set drifts up with the largest buffers seen); jemalloc reuses its freed extents by
-// size class, so the resident set stays at the working set's high-water mark, and a periodic
-// purge would only fault the per-scan buffers in again (run/malloc_tuning.hpp).
-bool periodicTrimHelps();
+// Seconds of scan time between calls of releaseFreeMemory() that keep the resident set down
+// (0: none help). glibc, 5 s: a large transient buffer, once freed, stays in the arena of the
+// thread that made it, and the resident set drifts up with the largest buffers seen. jemalloc,
+// 60 s: it keeps freed pages for reuse (its decay is off, run/malloc_tuning.hpp), so the resident
+// set holds the high-water mark of every size class, which creeps up as the static map's regions
+// move to larger classes; a purge a minute gives it back, and costs the next scan a fault of its
+// buffers' pages once a minute instead of every scan.
+double trimPeriodSeconds();
 
 }  // namespace stlio::daemon
