@@ -8,10 +8,8 @@ void mapScan(StaticMapping& mapping, const Scan& scan, const Eigen::Isometry3d& 
              const std::vector<Eigen::Vector3d>& body, const Downsampled& ds, double voxel,
              const std::vector<Stability>* stability, ScanResult& result) {
   const auto t0 = Clock::now();
-  std::vector<uint16_t> rings(scan.points.size());
-  for (size_t i = 0; i < rings.size(); ++i) rings[i] = scan.points[i].ring;
   StaticMappingOutput mapped =
-      mapping.process(scan.end_time, world_T_body, body, ds, voxel, stability, rings);
+      mapping.process(scan.end_time, world_T_body, body, ds, voxel, stability);
   for (size_t i = 0; i < scan.points.size(); ++i)
     result.labels[scan.points[i].index] = mapped.labels[i];
   result.map_delta = std::move(mapped.delta);

@@ -204,20 +204,19 @@ struct StaticMap::Impl {
     return slot == kAbsent ? nullptr : &s.slots[slot];
   }
 
-  // A kept point within `spacing` of p (null if none), whose cell has global coordinates g (region
+  // Whether a kept point lies within `spacing` of p, whose cell has global coordinates g (region
   // key * cells_per_edge + cell in the region) and whose own region is `own` (null if none).
   // Only regions that hold an occupied cell within `window` cells of g are searched, point by
   // point; the own region first, as it most often holds the point that crowds p out.
   // 64-bit cell coordinates: a region key near the 2^30 limit of voxelKeyOf times 4 cells
   // would overflow 32 bits.
-  const Eigen::Vector3f* crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g,
-                                 const Region* own, RegionCache& recent) const {
-    if (!(spacing > 0)) return nullptr;
+  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g, const Region* own,
+               RegionCache& recent) const {
+    if (!(spacing > 0)) return false;
     const int64_t n = cells_per_edge;
     const auto regionOfCell = [n](int64_t c) { return floorDiv(c, n); };
     // Whether region r, at region coordinates (rx, ry, rz), holds a point within spacing of p.
-    const auto holdsNear = [&](const Region& r, int64_t rx, int64_t ry,
-                               int64_t rz) -> const Eigen::Vector3f* {
+    const auto holdsNear = [&](const Region& r, int64_t rx, int64_t ry, int64_t rz) {
       // The window's cells inside this region, as a mask of its cell bits.
       const int64_t base[3] = {rx * n, ry * n, rz * n};
       int from[3], to[3];  // within the region: 0 .. n - 1
@@ -229,14 +228,13 @@ struct StaticMap::Impl {
       uint64_t mask = 0;
       for (int x = from[0]; x <= to[0]; ++x)
         for (int y = from[1]; y <= to[1]; ++y) mask |= row << ((x * n + y) * n + from[2]);
-      if (!(r.cells & mask)) return nullptr;
+      if (!(r.cells & mask)) return false;
       for (const Eigen::Vector3f& q : r.points)
-        if ((q - p).squaredNorm() < spacing2) return &q;
-      return nullptr;
+        if ((q - p).squaredNorm() < spacing2) return true;
+      return false;
     };
     const int64_t home[3] = {regionOfCell(g[0]), regionOfCell(g[1]), regionOfCell(g[2])};
-    if (own)
-      if (const Eigen::Vector3f* q = holdsNear(*own, home[0], home[1], home[2])) return q;
+    if (own && holdsNear(*own, home[0], home[1], home[2])) return true;
     std::array<int64_t, 3> lo, hi;
     for (int a = 0; a < 3; ++a) {
       lo[a] = regionOfCell(g[a] - window);
@@ -248,10 +246,10 @@ struct StaticMap::Impl {
           if (rx == home[0] && ry == home[1] && rz == home[2]) continue;
           const RegionKey key{static_cast<int32_t>(rx), static_cast<int32_t>(ry),
                               static_cast<int32_t>(rz)};
-          if (const Region* r = regionAt(key, recent))
-            if (const Eigen::Vector3f* q = holdsNear(*r, rx, ry, rz)) return q;
+          const Region* r = regionAt(key, recent);
+          if (r && holdsNear(*r, rx, ry, rz)) return true;
         }
-    return nullptr;
+    return false;
   }
 
   // Offers shard s its points of this update, in input order. With a cap, the map's total is
@@ -260,11 +258,6 @@ struct StaticMap::Impl {
     Shard& shard = shards[s];
     const int n = cells_per_edge;
     RegionCache recent;  // made after the removals: every block it learns stays valid
-    // The point that last crowded one out, or was last kept: in the ring-major order of a scan
-    // (StaticMapping) it is mostly within `spacing` of the next point too, and then spares the
-    // search (the test is whether any kept point is that close: the answer is the same).
-    Eigen::Vector3f witness = Eigen::Vector3f::Zero();
-    bool has_witness = false;
     for (const uint32_t i : shard.offered) {
       const Eigen::Vector3f f = (*offered)[i].cast<float>();
       const std::optional<RegionKey> key_of = regionOf(f, inverse_region);
@@ -292,14 +285,7 @@ struct StaticMap::Impl {
           continue;
         }
       }
-      bool near = has_witness && (witness - f).squaredNorm() < spacing2;
-      if (!near)
-        if (const Eigen::Vector3f* q =
-                crowded(f, g, slot == kAbsent ? nullptr : &shard.slots[slot], recent)) {
-          witness = *q;
-          has_witness = near = true;
-        }
-      if (near) {
+      if (crowded(f, g, slot == kAbsent ? nullptr : &shard.slots[slot], recent)) {
         ++shard.crowded_out;
         if (slot != kAbsent && full_after > 0 && ++shard.crowded_in_row[slot] == full_after)
           shard.slots[slot].points.shrink_to_fit();  // full: it keeps what it holds
@@ -316,8 +302,6 @@ struct StaticMap::Impl {
       region.points.push_back(f);
       ++shard.points;
       shard.added.push_back(f);
-      witness = f;
-      has_witness = true;
     }
   }
 };

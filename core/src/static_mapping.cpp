@@ -2,31 +2,10 @@
 
 #include <tbb/parallel_invoke.h>
 
-#include <algorithm>
-#include <stdexcept>
-
 #include "stlio/core/label_upsampling.hpp"
 #include "stlio/core/point_label.hpp"
 
 namespace stlio {
-namespace {
-
-// The points' indices ring by ring (ascending), each ring in input order: a counting sort.
-std::vector<uint32_t> offerOrder(const std::vector<uint16_t>& rings, size_t points) {
-  std::vector<uint32_t> order(points);
-  if (rings.empty() || points == 0) {
-    for (size_t i = 0; i < points; ++i) order[i] = static_cast<uint32_t>(i);
-    return order;
-  }
-  const uint16_t top = *std::max_element(rings.begin(), rings.end());
-  std::vector<uint32_t> first(size_t{top} + 2, 0);
-  for (const uint16_t r : rings) ++first[size_t{r} + 1];
-  for (size_t r = 1; r < first.size(); ++r) first[r] += first[r - 1];
-  for (size_t i = 0; i < points; ++i) order[first[rings[i]]++] = static_cast<uint32_t>(i);
-  return order;
-}
-
-}  // namespace
 
 StaticMapping::StaticMapping(const StaticMappingConfig& config)
     : config_(config), short_term_(config.consistency.short_term), map_(config.map) {}
@@ -37,10 +16,7 @@ StaticMapping& StaticMapping::operator=(StaticMapping&&) noexcept = default;
 StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d& world_T_body,
                                            const std::vector<Eigen::Vector3d>& body,
                                            const Downsampled& ds, double voxel,
-                                           const std::vector<Stability>* stability,
-                                           const std::vector<uint16_t>& rings) {
-  if (!rings.empty() && rings.size() != body.size())
-    throw std::invalid_argument("StaticMapping::process: rings and points differ in size");
+                                           const std::vector<Stability>* stability) {
   StaticMappingOutput out;
   std::vector<Eigen::Vector3d> world(body.size());
   for (size_t i = 0; i < body.size(); ++i) world[i] = world_T_body * body[i];
@@ -73,7 +49,7 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
   }
   std::vector<Eigen::Vector3d> static_points, dynamic_points;
   static_points.reserve(world.size());
-  for (const uint32_t i : offerOrder(rings, world.size())) {
+  for (size_t i = 0; i < world.size(); ++i) {
     if (out.labels[i] == kStatic) static_points.push_back(world[i]);
     if (out.labels[i] == kDynamic) dynamic_points.push_back(world[i]);
   }

@@ -324,33 +324,3 @@ TEST_CASE(
   }
   CHECK(mapping.shortTerm().staticVoxelCount() > 1000);  // ... and M_scc
 }
-
-TEST_CASE(
-    "static mapping: the maps take the STATIC points ring by ring, each ring in input order") {
-  // Two points 3 cm apart (within the static map's 5 cm spacing): the one of the lower ring is
-  // kept though it comes second in the cloud. A third point far off is kept either way.
-  const std::vector<Vector3d> body = {{5.0, 0.03, 0.0}, {5.0, 0.0, 0.0}, {0.0, 5.0, 0.0}};
-  const std::vector<uint16_t> rings = {3, 1, 7};
-  const Downsampled ds = voxelDownsample(body, 0.01);  // every point kept
-  REQUIRE(ds.kept.size() == 3);
-  const std::vector<Stability> stability(3, Stability::kStable);
-  const auto holds = [](const MapDelta& d, const Vector3d& p) {
-    return std::any_of(d.added.begin(), d.added.end(),
-                       [&](const Eigen::Vector3f& q) { return q == p.cast<float>(); });
-  };
-  const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  StaticMapping by_ring, by_input;
-  const StaticMappingOutput ring_out =
-      by_ring.process(0.0, pose, body, ds, 0.01, &stability, rings);
-  CHECK(ring_out.delta.added.size() == 2);
-  CHECK(holds(ring_out.delta, body[1]));
-  CHECK(holds(ring_out.delta, body[2]));
-  // Without rings, input order: the first of the close pair is kept.
-  const StaticMappingOutput input_out = by_input.process(0.0, pose, body, ds, 0.01, &stability);
-  CHECK(input_out.delta.added.size() == 2);
-  CHECK(holds(input_out.delta, body[0]));
-  CHECK(holds(input_out.delta, body[2]));
-  // A ring per point or none.
-  CHECK_THROWS_WITH(by_ring.process(0.1, pose, body, ds, 0.01, &stability, {1, 2}),
-                    Catch::Contains("rings and points differ in size"));
-}

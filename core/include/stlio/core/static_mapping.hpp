@@ -23,8 +23,8 @@ struct StaticMappingConfig {
 
 struct StaticMappingCounts {
   int clusters = 0, dynamic = 0, false_positive = 0, too_small = 0, outliers = 0;
-  int noise_points = 0;      // isolated unstable raw points
-  int grown_points = 0;      // UNRELIABLE raw points taken into confirmed objects
+  int noise_points = 0;  // isolated unstable raw points
+  int grown_points = 0;  // UNRELIABLE raw points taken into confirmed objects
   int long_term_points = 0;  // unstable downsampled points on long-held M_v planes: STATIC
   size_t map_points = 0, scc_static_voxels = 0;
 };
@@ -45,14 +45,9 @@ class StaticMapping {
   // body: the scan's points (body frame, the frame `ds` was computed in, edge `voxel`); points
   // outside ds (represented_by -1) are FILTERED. stability: per kept point, or nullptr when there
   // is no dynamic detection (every point STATIC). time: the scan's (s), for M_scc's lifetime.
-  // rings: per point, its laser / line (empty: none). M_scc and the static map are offered the
-  // STATIC points ring by ring, each ring in input order: consecutive points are then neighbours
-  // on a surface, where a spinning LiDAR's cloud lists its rings column by column (VLP-16: each
-  // next point in another ring), and the maps' lookups of one surface patch follow each other.
   StaticMappingOutput process(double time, const Eigen::Isometry3d& world_T_body,
                               const std::vector<Eigen::Vector3d>& body, const Downsampled& ds,
-                              double voxel, const std::vector<Stability>* stability,
-                              const std::vector<uint16_t>& rings = {});
+                              double voxel, const std::vector<Stability>* stability);
 
   const StaticMap& map() const;
   const ShortTermStaticMap& shortTerm() const;
