@@ -133,6 +133,11 @@ def window_median(samples, start, end):
     return statistics.median(values) if values else None
 
 
+def window_max(samples, start, end):
+    values = [r for t, r in samples if start <= t <= end]
+    return max(values) if values else None
+
+
 def replay_counts(log_text):
     m = re.search(r"published (\d+) clouds and (\d+) IMU", log_text)
     return (int(m.group(1)), int(m.group(2))) if m else (None, None)
@@ -201,6 +206,11 @@ def main(argv):
     last_minute = window_median(samples, replay_seconds - 60, replay_seconds)
     median_growth = (last_minute / first_minute - 1) * 100 if first_minute and last_minute \
         else None
+    # Like with like where the resident set is a sawtooth (stliod's periodic purge): the largest
+    # sample of each minute, before a purge in both.
+    first_max = window_max(samples, t0, t0 + 60)
+    last_max = window_max(samples, replay_seconds - 60, replay_seconds)
+    max_growth = (last_max / first_max - 1) * 100 if first_max and last_max else None
     accounted = counters is not None and clouds is not None and \
         counters["received"] == clouds and \
         counters["published"] + counters["dropped"] == counters["received"]
@@ -214,7 +224,9 @@ def main(argv):
               "rss_growth_after_warmup_percent": growth,
               "rss_mb_median_first_minute_after_warmup": first_minute,
               "rss_mb_median_last_minute": last_minute,
-              "rss_median_growth_percent": median_growth, "rss_series": series,
+              "rss_median_growth_percent": median_growth,
+              "rss_mb_max_first_minute_after_warmup": first_max, "rss_mb_max_last_minute": last_max,
+              "rss_max_growth_percent": max_growth, "rss_series": series,
               "memory_mb_series": components}
     (out / "soak.json").write_text(json.dumps(result, indent=2) + "\n")
     print("| sequence | rate | wall s | clouds published | received | processed + refused "
@@ -227,6 +239,8 @@ def main(argv):
           f"{ab.fmt(peak_after, '.0f')} | {ab.fmt(final, '.0f')} | {ab.fmt(growth, '.1f')} % |")
     print(f"RSS median, first minute after the warm-up {ab.fmt(first_minute, '.0f')} MB, last "
           f"minute {ab.fmt(last_minute, '.0f')} MB: {ab.fmt(median_growth, '.1f')} %")
+    print(f"RSS maximum, first minute after the warm-up {ab.fmt(first_max, '.0f')} MB, last "
+          f"minute {ab.fmt(last_max, '.0f')} MB: {ab.fmt(max_growth, '.1f')} %")
     def memory_text(m):  # MB figures, then the snapshot count
         mb = ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in m.items() if k != "snapshots")
         return mb + f"; map snapshots published {m.get('snapshots')}"
