@@ -2,8 +2,8 @@
 # Measured in stliod's soak (street_walk VLP-16 at 2x, tools/bench/soak.py, tools/bench/README.md):
 # with glibc's malloc the resident set ranged 18-55 MB above the heap, between malloc_trim calls;
 # with jemalloc, its page decay turned off at start (run/malloc_tuning.hpp: with the decay,
-# OS1-128 scans were 14 % slower, faulting their buffers in again), 37-52 MB, and its median grew
-# 3.7 % over 24 min against 4.0 % with glibc; ms per scan the same.
+# OS1-128 scans were 14 % slower, faulting their buffers in again) and a purge every 60 s of scan
+# time (daemon/src/process_memory.hpp), 20-37 MB; ms per scan the same.
 # Sanitizer and fuzz builds keep their sanitizer's allocator.
 option(STLIO_JEMALLOC "Link stliod and stlio-run with jemalloc (Debian: libjemalloc-dev)" ON)
 add_library(stlio_allocator INTERFACE)

@@ -129,8 +129,8 @@ void MapSnapshots::serve(double pose_time) {
   const double trim_period = trimPeriodSeconds();
   if (!trim && (!(trim_period > 0) || pose_time - last_trim_time_ < trim_period)) return;
   // A snapshot and its serialised sample (each the size of the map) or the dropped copy are
-  // gone, and (glibc) the per-scan buffers come and go: hand the free pages back, on this
-  // low-priority thread, after each snapshot or drop and at least every trimPeriodSeconds().
+  // gone, and the allocator keeps what the per-scan buffers freed: hand the free pages back, on
+  // this low-priority thread, after each snapshot or drop and at least every trimPeriodSeconds().
   last_trim_time_ = pose_time;
   releaseFreeMemory();
 }

@@ -128,14 +128,13 @@ class NotifyListener:
         self.path.unlink(missing_ok=True)
 
 
-def window_median(samples, start, end):
+def window_stat(samples, start, end, stat):
     values = [r for t, r in samples if start <= t <= end]
-    return statistics.median(values) if values else None
+    return stat(values) if values else None
 
 
-def window_max(samples, start, end):
-    values = [r for t, r in samples if start <= t <= end]
-    return max(values) if values else None
+def percent_growth(before, after):
+    return (after / before - 1) * 100 if before and after else None
 
 
 def replay_counts(log_text):
@@ -199,18 +198,17 @@ def main(argv):
     reference = after[0][1] if after else None
     peak_after = max(r for _, r in after) if after else None
     final = samples[-1][1] if samples else None
-    growth = (peak_after / reference - 1) * 100 if reference else None
+    growth = percent_growth(reference, peak_after)
     # Less sensitive to a snapshot in transit: the median of the minute after the warm-up
     # against that of the last minute.
-    first_minute = window_median(samples, t0, t0 + 60)
-    last_minute = window_median(samples, replay_seconds - 60, replay_seconds)
-    median_growth = (last_minute / first_minute - 1) * 100 if first_minute and last_minute \
-        else None
+    first_minute = window_stat(samples, t0, t0 + 60, statistics.median)
+    last_minute = window_stat(samples, replay_seconds - 60, replay_seconds, statistics.median)
+    median_growth = percent_growth(first_minute, last_minute)
     # Like with like where the resident set is a sawtooth (stliod's periodic purge): the largest
     # sample of each minute, before a purge in both.
-    first_max = window_max(samples, t0, t0 + 60)
-    last_max = window_max(samples, replay_seconds - 60, replay_seconds)
-    max_growth = (last_max / first_max - 1) * 100 if first_max and last_max else None
+    first_max = window_stat(samples, t0, t0 + 60, max)
+    last_max = window_stat(samples, replay_seconds - 60, replay_seconds, max)
+    max_growth = percent_growth(first_max, last_max)
     accounted = counters is not None and clouds is not None and \
         counters["received"] == clouds and \
         counters["published"] + counters["dropped"] == counters["received"]

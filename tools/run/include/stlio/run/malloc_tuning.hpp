@@ -15,7 +15,8 @@ namespace stlio::run {
 // jemalloc (cmake/allocator.cmake) hands freed pages back to the kernel on a decay of 10 s by
 // default, a share at a time, and the next scans fault them in again (8.5 us a page here):
 // OS1-128 took 28.2 instead of 24.7 ms per scan. With the decay off it keeps them for reuse
-// (24.9 ms); stliod purges after its large one-off frees (daemon/src/process_memory.hpp).
+// (24.9 ms); stliod purges after its large one-off frees and once a minute
+// (daemon/src/process_memory.hpp).
 // glibc: by default it serves such blocks with mmap and returns them on free, so every scan
 // faults every page of them in again (5 % of the estimator's time here); below this threshold
 // they are reused from the heap instead, which the estimator brings to its working size within
