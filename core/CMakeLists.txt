@@ -27,6 +27,7 @@ add_library(stlio_core STATIC
   src/scan_mapping.cpp
   src/posed_mapping.cpp
   src/short_term_static_map.cpp
+  src/point_runs.cpp
   src/static_map.cpp
   src/static_map_replica.cpp
   src/label_upsampling.cpp

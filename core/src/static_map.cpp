@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "chunked_vector.hpp"
+#include "point_runs.hpp"
 #include "recent_keys.hpp"
 #include "static_map_regions.hpp"
 #include "voxel_key.hpp"
@@ -24,9 +26,6 @@ namespace {
 // Recent block lookups of one pass over a stripe class (block key -> block).
 using RegionCache = RecentKeys<>;
 
-// A heap block's bookkeeping (glibc: 8 bytes, rounded up to 16).
-constexpr size_t kHeapBlockOverhead = 16;
-
 // floor(v / n) for n > 0 (integer division truncates towards zero). |v| stays far below the
 // type's limit (keys within 2^30, cells 4 times that), so -v cannot overflow.
 template <class Int>
@@ -34,17 +33,14 @@ Int floorDiv(Int v, Int n) {
   return v >= 0 ? v / n : -((-v - 1) / n) - 1;
 }
 
-size_t pointsBytes(const std::vector<Eigen::Vector3f>& points) {
-  return points.capacity() == 0 ? 0
-                                : points.capacity() * sizeof(Eigen::Vector3f) + kHeapBlockOverhead;
-}
-
 }  // namespace
 
 // The map's regions live in a vector (their index holds their slot), so a slot stays valid
-// while regions are added and the lookup cache can remember it. A region's points are a vector of
-// their own, not a PointLists list: the spacing search reads them for every point offered, and
-// contiguous points are faster to scan than a chain of nodes.
+// while regions are added and the lookup cache can remember it. A region is one cache line: its
+// cell mask, its first four points and where the rest are (a run in its shard's PointRuns). Most
+// regions hold four points or fewer, so the cell test and the spacing search over a region cost
+// one cache miss, not two (mask, then a separate point array), and a point about 20 bytes, not
+// 28 (a std::vector per region).
 //
 // The index is two-level: blocks of 4 x 4 x 4 regions in a hash map, each block an array of its
 // regions' slots. A scan touches tens of thousands of regions, most of them for the first time
@@ -59,10 +55,47 @@ size_t pointsBytes(const std::vector<Eigen::Vector3f>& points) {
 // and 3. A scan's points are thus offered shard by shard (0, 2, 1, 3), each shard's in input
 // order; the result does not depend on the number of threads.
 struct StaticMap::Impl {
-  struct Region {
-    uint64_t cells = 0;  // occupied resolution cells, bit (x * n + y) * n + z
-    std::vector<Eigen::Vector3f> points;
+  struct alignas(64) Region {
+    static constexpr uint32_t kInline = 4;
+    uint64_t cells = 0;     // occupied resolution cells, bit (x * n + y) * n + z
+    uint32_t overflow = 0;  // points kInline.. : their run in the shard's PointRuns
+    uint8_t count = 0;      // points held, at most 64 (one per cell)
+    uint8_t overflow_class = 0;
+    // Points offered for a free cell but crowded out since the region last kept one; at
+    // full_after (at most 255) the region is full.
+    uint8_t crowded_in_row = 0;
+    // The first points, in the order added (zeros past count: copies read no indeterminate value).
+    std::array<Eigen::Vector3f, kInline> first = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(),
+                                                  Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
+
+    // Calls f on every point, in the order added, until it returns true; returns whether it did.
+    template <class F>
+    bool anyPoint(const PointRuns& runs, const F& f) const {
+      const uint32_t here = std::min<uint32_t>(count, kInline);
+      for (uint32_t i = 0; i < here; ++i)
+        if (f(first[i])) return true;
+      if (count <= kInline) return false;
+      const Eigen::Vector3f* rest = runs.data(overflow);
+      for (uint32_t i = 0; i < count - kInline; ++i)
+        if (f(rest[i])) return true;
+      return false;
+    }
+    void append(PointRuns& runs, const Eigen::Vector3f& p) {
+      if (count < kInline)
+        first[count] = p;
+      else
+        runs.append(overflow, overflow_class, count - kInline, p);
+      ++count;
+    }
+    void appendTo(const PointRuns& runs, std::vector<Eigen::Vector3f>& out) const {
+      out.insert(out.end(), first.begin(), first.begin() + std::min<uint32_t>(count, kInline));
+      if (count > kInline) {
+        const Eigen::Vector3f* rest = runs.data(overflow);
+        out.insert(out.end(), rest, rest + (count - kInline));
+      }
+    }
   };
+  static_assert(sizeof(Region) == 64, "a region is one cache line");
   static constexpr int32_t kBlockEdge = 4;  // regions per block edge
   static constexpr int kBlockRegions = kBlockEdge * kBlockEdge * kBlockEdge;
   static constexpr int kShards = 4;
@@ -91,12 +124,10 @@ struct StaticMap::Impl {
   struct Shard {
     Shard() { block_index.max_load_factor(kMaxLoadFactor); }
     tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
-    std::vector<Block> blocks;
+    ChunkedVector<Block, 6> blocks;  // 16 KB chunks
     std::vector<uint32_t> free_blocks;
-    std::vector<Region> slots;
-    // Per slot: points offered for a free cell but crowded out since the region last kept one;
-    // at full_after (at most 255) the region is full. A vector of its own: Region stays 32 bytes.
-    std::vector<uint8_t> crowded_in_row;
+    ChunkedVector<Region, 8> slots;  // 16 KB chunks
+    PointRuns runs;                  // the regions' points past their first kInline
     std::vector<uint32_t> free_slots;
     size_t regions = 0, points = 0;
     size_t refused = 0, crowded_out = 0, full_out = 0;
@@ -113,7 +144,6 @@ struct StaticMap::Impl {
       if (free_slots.empty()) {
         slot = static_cast<uint32_t>(slots.size());
         slots.emplace_back();
-        crowded_in_row.push_back(0);
       } else {
         slot = free_slots.back();
         free_slots.pop_back();
@@ -143,9 +173,10 @@ struct StaticMap::Impl {
       Block& block = blocks[it->second];
       uint32_t& slot = block.slots[placeInBlock(k, b)];
       if (slot == kAbsent) return false;
-      points -= slots[slot].points.size();
-      slots[slot] = Region{};
-      crowded_in_row[slot] = 0;
+      Region& region = slots[slot];
+      points -= region.count;
+      if (region.count > Region::kInline) runs.release(region.overflow, region.overflow_class);
+      region = Region{};
       free_slots.push_back(slot);
       slot = kAbsent;
       --regions;
@@ -158,12 +189,10 @@ struct StaticMap::Impl {
     size_t memoryBytes() const {
       // A robin_map bucket: the value and its distance from the ideal bucket, padded.
       size_t bytes = block_index.bucket_count() * (sizeof(std::pair<VoxelKey, uint32_t>) + 4);
-      bytes += blocks.capacity() * sizeof(Block) + free_blocks.capacity() * sizeof(uint32_t);
-      bytes += slots.capacity() * sizeof(Region) + free_slots.capacity() * sizeof(uint32_t) +
-               crowded_in_row.capacity();
+      bytes += blocks.memoryBytes() + free_blocks.capacity() * sizeof(uint32_t);
+      bytes += slots.memoryBytes() + free_slots.capacity() * sizeof(uint32_t);
       bytes += offered.capacity() * sizeof(uint32_t) + added.capacity() * sizeof(Eigen::Vector3f);
-      for (const Region& r : slots) bytes += pointsBytes(r.points);
-      return bytes;
+      return bytes + runs.memoryBytes();
     }
   };
 
@@ -195,13 +224,14 @@ struct StaticMap::Impl {
     }
     return block;
   }
-  const Region* regionAt(const RegionKey& k, RegionCache& recent) const {
+  // Region k and the shard that holds it, or a null region.
+  std::pair<const Shard*, const Region*> regionAt(const RegionKey& k, RegionCache& recent) const {
     const VoxelKey b = blockKeyOf(k);
     const uint32_t block = findBlock(b, recent);
-    if (block == kAbsent) return nullptr;
     const Shard& s = shards[shardOf(b)];
+    if (block == kAbsent) return {&s, nullptr};
     const uint32_t slot = s.blocks[block].slots[placeInBlock(k, b)];
-    return slot == kAbsent ? nullptr : &s.slots[slot];
+    return {&s, slot == kAbsent ? nullptr : &s.slots[slot]};
   }
 
   // Whether a kept point lies within `spacing` of p, whose cell has global coordinates g (region
@@ -210,13 +240,15 @@ struct StaticMap::Impl {
   // point; the own region first, as it most often holds the point that crowds p out.
   // 64-bit cell coordinates: a region key near the 2^30 limit of voxelKeyOf times 4 cells
   // would overflow 32 bits.
-  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g, const Region* own,
-               RegionCache& recent) const {
+  bool crowded(const Eigen::Vector3f& p, const std::array<int64_t, 3>& g, const Shard& shard,
+               const Region* own, RegionCache& recent) const {
     if (!(spacing > 0)) return false;
     const int64_t n = cells_per_edge;
     const auto regionOfCell = [n](int64_t c) { return floorDiv(c, n); };
     // Whether region r, at region coordinates (rx, ry, rz), holds a point within spacing of p.
-    const auto holdsNear = [&](const Region& r, int64_t rx, int64_t ry, int64_t rz) {
+    const auto near = [&](const Eigen::Vector3f& q) { return (q - p).squaredNorm() < spacing2; };
+    const auto holdsNear = [&](const Shard& s, const Region& r, int64_t rx, int64_t ry,
+                               int64_t rz) {
       // The window's cells inside this region, as a mask of its cell bits.
       const int64_t base[3] = {rx * n, ry * n, rz * n};
       int from[3], to[3];  // within the region: 0 .. n - 1
@@ -228,13 +260,10 @@ struct StaticMap::Impl {
       uint64_t mask = 0;
       for (int x = from[0]; x <= to[0]; ++x)
         for (int y = from[1]; y <= to[1]; ++y) mask |= row << ((x * n + y) * n + from[2]);
-      if (!(r.cells & mask)) return false;
-      for (const Eigen::Vector3f& q : r.points)
-        if ((q - p).squaredNorm() < spacing2) return true;
-      return false;
+      return (r.cells & mask) && r.anyPoint(s.runs, near);
     };
     const int64_t home[3] = {regionOfCell(g[0]), regionOfCell(g[1]), regionOfCell(g[2])};
-    if (own && holdsNear(*own, home[0], home[1], home[2])) return true;
+    if (own && holdsNear(shard, *own, home[0], home[1], home[2])) return true;
     std::array<int64_t, 3> lo, hi;
     for (int a = 0; a < 3; ++a) {
       lo[a] = regionOfCell(g[a] - window);
@@ -246,8 +275,8 @@ struct StaticMap::Impl {
           if (rx == home[0] && ry == home[1] && rz == home[2]) continue;
           const RegionKey key{static_cast<int32_t>(rx), static_cast<int32_t>(ry),
                               static_cast<int32_t>(rz)};
-          const Region* r = regionAt(key, recent);
-          if (r && holdsNear(*r, rx, ry, rz)) return true;
+          const auto [s, r] = regionAt(key, recent);
+          if (r && holdsNear(*s, *r, rx, ry, rz)) return true;
         }
     return false;
   }
@@ -280,16 +309,18 @@ struct StaticMap::Impl {
       const uint64_t cell = uint64_t{1} << bit;
       if (slot != kAbsent) {
         if (shard.slots[slot].cells & cell) continue;
-        if (full_after > 0 && shard.crowded_in_row[slot] >= full_after) {
+        if (full_after > 0 && shard.slots[slot].crowded_in_row >= full_after) {
           ++shard.full_out;
           continue;
         }
       }
-      if (crowded(f, g, slot == kAbsent ? nullptr : &shard.slots[slot], recent)) {
+      if (crowded(f, g, shard, slot == kAbsent ? nullptr : &shard.slots[slot], recent)) {
         ++shard.crowded_out;
-        if (slot != kAbsent && full_after > 0 && ++shard.crowded_in_row[slot] == full_after)
-          shard.slots[slot].points.shrink_to_fit();  // full: it keeps what it holds
-        continue;
+        if (slot == kAbsent || full_after == 0) continue;
+        Region& r = shard.slots[slot];
+        if (++r.crowded_in_row == full_after && r.count > Region::kInline)
+          shard.runs.shrinkToFit(r.overflow, r.overflow_class, r.count - Region::kInline);
+        continue;  // full: it keeps what it holds
       }
       if (cap && points() >= *cap) {
         ++shard.refused;  // at the cap no region is made either: memory stays bounded
@@ -297,9 +328,9 @@ struct StaticMap::Impl {
       }
       if (slot == kAbsent) slot = shard.newRegion(k, b, block, recent);  // only for a kept point
       Region& region = shard.slots[slot];
-      shard.crowded_in_row[slot] = 0;
+      region.crowded_in_row = 0;
       region.cells |= cell;
-      region.points.push_back(f);
+      region.append(shard.runs, f);
       ++shard.points;
       shard.added.push_back(f);
     }
@@ -381,7 +412,8 @@ MapDelta StaticMap::update(const std::vector<Eigen::Vector3d>& static_points,
 
 MapSnapshot StaticMap::snapshot() const {
   const Impl& m = *impl_;
-  std::vector<std::pair<RegionKey, const Impl::Region*>> regions;
+  using Held = std::pair<const Impl::Shard*, const Impl::Region*>;
+  std::vector<std::pair<RegionKey, Held>> regions;
   regions.reserve(m.total(&Impl::Shard::regions));
   for (const Impl::Shard& s : m.shards) {
     for (const auto& [b, block] : s.block_index) {
@@ -391,14 +423,13 @@ MapSnapshot StaticMap::snapshot() const {
         const int32_t e = Impl::kBlockEdge;
         regions.emplace_back(
             RegionKey{b.x * e + i / (e * e), b.y * e + (i / e) % e, b.z * e + i % e},
-            &s.slots[blk.slots[i]]);
+            Held{&s, &s.slots[blk.slots[i]]});
       }
     }
   }
   return snapshotOf(std::move(regions), m.points(), m.version, config_.resolution,
-                    config_.removal_voxel,
-                    [](const Impl::Region* r, std::vector<Eigen::Vector3f>& out) {
-                      out.insert(out.end(), r->points.begin(), r->points.end());
+                    config_.removal_voxel, [](const Held& h, std::vector<Eigen::Vector3f>& out) {
+                      h.second->appendTo(h.first->runs, out);
                     });
 }
 
@@ -411,8 +442,8 @@ MapSnapshot StaticMap::unorderedCopy() const {
   s.points.reserve(m.points());
   // About 40 ns a point here, nearly all of it the first touch of the new buffer's pages.
   for (const Impl::Shard& shard : m.shards)
-    for (const Impl::Region& r : shard.slots)  // a free slot holds no points
-      s.points.insert(s.points.end(), r.points.begin(), r.points.end());
+    shard.slots.forEach(  // a free slot holds no points
+        [&](const Impl::Region& r) { r.appendTo(shard.runs, s.points); });
   return s;
 }
 

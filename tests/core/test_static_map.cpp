@@ -269,11 +269,13 @@ TEST_CASE("static map: memoryBytes follows the points, in the map and in its rep
   CHECK(replica.memoryBytes() >= 10000 * sizeof(Eigen::Vector3f));
   CHECK(replica.memoryBytes() < 8 * 10000 * sizeof(Eigen::Vector3f));
 
-  // Dynamic points over the whole patch remove every region: their points are freed.
+  // Dynamic points over the whole patch remove every region. The replica frees their points;
+  // the map keeps its regions' slots and point runs for the regions that fill later (reused:
+  // the next test), so what it holds grows only by its free lists, a few bytes per region freed.
   const size_t replica_full = replica.memoryBytes();
   replica.apply(map.update({}, points));
   CHECK(map.size() == 0);
-  CHECK(map.memoryBytes() < full - 10000 * sizeof(Eigen::Vector3f));
+  CHECK(map.memoryBytes() < full + 625 * 16);  // 625 regions of 16 points
   CHECK(replica.memoryBytes() < replica_full - 10000 * sizeof(Eigen::Vector3f));
 }
 
@@ -302,6 +304,46 @@ TEST_CASE("static map: regions cleared and refilled over and over reuse their me
     CHECK(replica_bytes[round] == replica_bytes[0]);
   }
   requireSameSnapshot(replica.snapshot(), map.snapshot());
+}
+
+TEST_CASE("static map: regions of up to 64 points keep them in the order added") {
+  // 0.05 m cells in 0.2 m regions: up to 64 points a region. Two regions filled in turn, one
+  // point per scan each, in a scrambled cell order; then one is cleared and filled again while
+  // the other keeps its points. The snapshot lists each region's points in the order added.
+  StaticMap map(cellsOnly());
+  StaticMapReplica replica;
+  const auto cellPoint = [](int region_x, int cell) {
+    const int c = (cell * 37) % 64;  // every cell once, not in storage order
+    return Vector3d(region_x * 0.2 + (c / 16) * 0.05 + 0.01, (c / 4 % 4) * 0.05 + 0.01,
+                    (c % 4) * 0.05 + 0.01);
+  };
+  std::vector<Eigen::Vector3f> first, second;
+  for (int cell = 0; cell < 64; ++cell) {
+    replica.apply(map.update({cellPoint(0, cell), cellPoint(1, cell)}, {}));
+    first.push_back(cellPoint(0, cell).cast<float>());
+    second.push_back(cellPoint(1, cell).cast<float>());
+  }
+  REQUIRE(map.size() == 128);
+  const auto expect = [&](const std::vector<Eigen::Vector3f>& a,
+                          const std::vector<Eigen::Vector3f>& b) {
+    std::vector<Eigen::Vector3f> both = a;
+    both.insert(both.end(), b.begin(), b.end());
+    const MapSnapshot s = map.snapshot();
+    REQUIRE(s.points.size() == both.size());
+    for (size_t i = 0; i < both.size(); ++i) REQUIRE(s.points[i] == both[i]);
+    requireSameSnapshot(replica.snapshot(), s);
+  };
+  expect(first, second);
+
+  replica.apply(map.update({}, {Vector3d(0.1, 0.1, 0.1)}));  // clears region 0 only
+  REQUIRE(map.size() == 64);
+  first.clear();
+  for (int cell = 0; cell < 30; ++cell) {
+    replica.apply(map.update({cellPoint(0, 63 - cell)}, {}));
+    first.push_back(cellPoint(0, 63 - cell).cast<float>());
+  }
+  REQUIRE(map.size() == 94);
+  expect(first, second);
 }
 
 TEST_CASE("static map: a point in a free cell stays out when a kept point is within min_spacing") {

@@ -19,7 +19,7 @@ namespace stlio {
 struct StaticMapConfig {
   double resolution = 0.05;      // m: a point in a cell that already holds one is dropped
   double removal_voxel = 0.2;    // m: edge of the regions a DYNAMIC point clears, 1-4 x resolution
-  size_t max_points = 50000000;  // hard cap (about 1.5 GB): further points are refused, counted
+  size_t max_points = 50000000;  // hard cap (about 1.2 GB): further points are refused, counted
   // m: a point whose cell is free still stays out when a kept point lies closer than this (up to
   // float rounding). The cells alone let a surface fill layer after layer as the noise's tails
   // reach the cells beside it, so the map of a place kept growing the longer it was seen (60 s of

@@ -1,0 +1,81 @@
+#include "point_runs.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace stlio {
+
+uint8_t PointRuns::classFor(uint32_t points) {
+  for (uint8_t c = 0; c < kCapacity.size(); ++c)
+    if (kCapacity[c] >= points) return c;
+  throw std::length_error("PointRuns: a run of " + std::to_string(points) +
+                          " points exceeds the largest class (" + std::to_string(kMaxRun) + ")");
+}
+
+uint32_t PointRuns::allocate(uint8_t size_class) {
+  std::vector<uint32_t>& free = free_[size_class];
+  if (!free.empty()) {
+    const uint32_t first = free.back();
+    free.pop_back();
+    return first;
+  }
+  const uint32_t need = kCapacity[size_class];
+  const uint64_t chunk_end = uint64_t{chunks_.size()} << kChunkBits;
+  if (tail_ + need > chunk_end) {
+    // What is left of the last chunk goes to the free lists, largest classes first (every
+    // capacity is even, and so is every offset: nothing is lost).
+    for (uint64_t left = chunk_end - tail_; left >= kCapacity[0];) {
+      uint8_t c = static_cast<uint8_t>(kCapacity.size() - 1);
+      while (kCapacity[c] > left) --c;
+      free_[c].push_back(static_cast<uint32_t>(tail_));
+      tail_ += kCapacity[c];
+      left -= kCapacity[c];
+    }
+    if (chunk_end + kChunkPoints > (uint64_t{1} << 32))
+      throw std::length_error("PointRuns: more than 2^32 points");
+    // Not value-initialised: a chunk's pages become resident only as runs are written.
+    chunks_.emplace_back(new Eigen::Vector3f[kChunkPoints]);
+    tail_ = chunk_end;
+  }
+  const uint32_t first = static_cast<uint32_t>(tail_);
+  tail_ += need;
+  return first;
+}
+
+void PointRuns::append(uint32_t& first, uint8_t& size_class, uint32_t count,
+                       const Eigen::Vector3f& p) {
+  if (count == 0) {
+    size_class = 0;
+    first = allocate(size_class);
+  } else if (count == kCapacity[size_class]) {
+    const uint8_t bigger = classFor(count + 1);
+    const uint32_t moved = allocate(bigger);
+    std::copy_n(data(first), count, mutableData(moved));
+    release(first, size_class);
+    first = moved;
+    size_class = bigger;
+  }
+  mutableData(first)[count] = p;
+}
+
+void PointRuns::release(uint32_t first, uint8_t size_class) { free_[size_class].push_back(first); }
+
+void PointRuns::shrinkToFit(uint32_t& first, uint8_t& size_class, uint32_t count) {
+  const uint8_t fit = classFor(count);
+  if (fit >= size_class) return;
+  const uint32_t moved = allocate(fit);
+  std::copy_n(data(first), count, mutableData(moved));
+  release(first, size_class);
+  first = moved;
+  size_class = fit;
+}
+
+size_t PointRuns::memoryBytes() const {
+  size_t bytes = chunks_.capacity() * sizeof(chunks_[0]) +
+                 chunks_.size() * (kChunkPoints * sizeof(Eigen::Vector3f) + 16);
+  for (const std::vector<uint32_t>& free : free_) bytes += free.capacity() * sizeof(uint32_t);
+  return bytes;
+}
+
+}  // namespace stlio
