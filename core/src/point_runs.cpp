@@ -21,25 +21,21 @@ uint32_t PointRuns::allocate(uint8_t size_class) {
     return first;
   }
   const uint32_t need = kCapacity[size_class];
-  const uint64_t chunk_end = uint64_t{chunks_.size()} << kChunkBits;
-  if (tail_ + need > chunk_end) {
+  if (points_.roomInChunk() < need) {
     // What is left of the last chunk goes to the free lists, largest classes first (every
-    // capacity is even, and so is every offset: nothing is lost).
-    for (uint64_t left = chunk_end - tail_; left >= kCapacity[0];) {
+    // capacity is even, and so is every chunk's size: nothing is lost).
+    for (size_t left = points_.roomInChunk(); left >= kCapacity[0];) {
       uint8_t c = static_cast<uint8_t>(kCapacity.size() - 1);
       while (kCapacity[c] > left) --c;
-      free_[c].push_back(static_cast<uint32_t>(tail_));
-      tail_ += kCapacity[c];
+      free_[c].push_back(static_cast<uint32_t>(points_.size()));
+      for (uint32_t i = 0; i < kCapacity[c]; ++i) points_.emplace_back();
       left -= kCapacity[c];
     }
-    if (chunk_end + kChunkPoints > (uint64_t{1} << 32))
-      throw std::length_error("PointRuns: more than 2^32 points");
-    // Not value-initialised: a chunk's pages become resident only as runs are written.
-    chunks_.emplace_back(new Eigen::Vector3f[kChunkPoints]);
-    tail_ = chunk_end;
   }
-  const uint32_t first = static_cast<uint32_t>(tail_);
-  tail_ += need;
+  if (points_.size() + need > (uint64_t{1} << 32))
+    throw std::length_error("PointRuns: more than 2^32 points");
+  const uint32_t first = static_cast<uint32_t>(points_.size());
+  for (uint32_t i = 0; i < need; ++i) points_.emplace_back();  // in one chunk: room checked above
   return first;
 }
 
@@ -72,8 +68,7 @@ void PointRuns::shrinkToFit(uint32_t& first, uint8_t& size_class, uint32_t count
 }
 
 size_t PointRuns::memoryBytes() const {
-  size_t bytes = chunks_.capacity() * sizeof(chunks_[0]) +
-                 chunks_.size() * (kChunkPoints * sizeof(Eigen::Vector3f) + 16);
+  size_t bytes = points_.memoryBytes();
   for (const std::vector<uint32_t>& free : free_) bytes += free.capacity() * sizeof(uint32_t);
   return bytes;
 }

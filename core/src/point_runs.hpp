@@ -8,14 +8,15 @@
 // keeps a few points (a float point is 12 bytes), and a vector adds a 24-byte header, a 16-byte
 // heap block and up to 2x growth slack. Unlike PointLists (point_lists.hpp, one node per point)
 // a run is contiguous: the static map's spacing search reads a region's points for every point
-// offered near it. Chunks of fixed size: no doubling that briefly holds the old and new array,
-// no large copy in the middle of a scan, and a chunk's pages are resident only once written.
+// offered near it. The pool is a ChunkedVector (chunked_vector.hpp): no doubling that briefly
+// holds the old and new array, no large copy in the middle of a scan.
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <vector>
+
+#include "chunked_vector.hpp"
 
 namespace stlio {
 
@@ -24,9 +25,7 @@ class PointRuns {
   static constexpr uint32_t kMaxRun = 64;  // points in the largest class
 
   // Points of the run that starts at offset `first`.
-  const Eigen::Vector3f* data(uint32_t first) const {
-    return chunks_[first >> kChunkBits].get() + (first & kChunkMask);
-  }
+  const Eigen::Vector3f* data(uint32_t first) const { return &points_[first]; }
 
   // Appends p to a run of `count` points at `first` in class `size_class` (count 0: a new run;
   // first and size_class are then set). Moves the run to a larger class when it is full.
@@ -39,19 +38,14 @@ class PointRuns {
   size_t memoryBytes() const;  // the chunks and free lists, as allocated
 
  private:
-  static constexpr int kChunkBits = 11;  // 2048 points, 24 KB
-  static constexpr uint32_t kChunkPoints = uint32_t{1} << kChunkBits;
-  static constexpr uint32_t kChunkMask = kChunkPoints - 1;
   static constexpr std::array<uint32_t, 10> kCapacity = {2, 4, 6, 8, 12, 16, 24, 32, 48, 64};
 
-  Eigen::Vector3f* mutableData(uint32_t first) {
-    return chunks_[first >> kChunkBits].get() + (first & kChunkMask);
-  }
+  Eigen::Vector3f* mutableData(uint32_t first) { return &points_[first]; }
   static uint8_t classFor(uint32_t points);  // the smallest class holding `points`
   uint32_t allocate(uint8_t size_class);
 
-  std::vector<std::unique_ptr<Eigen::Vector3f[]>> chunks_;
-  uint64_t tail_ = 0;  // next unused offset; the end of the last chunk when none is left
+  // Every run, and the free ranges; chunks of 6 KB, growing to 192 KB.
+  ChunkedVector<Eigen::Vector3f, 9, 14> points_;
   std::array<std::vector<uint32_t>, kCapacity.size()> free_;
 };
 

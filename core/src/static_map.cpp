@@ -120,18 +120,27 @@ struct StaticMap::Impl {
   }
   static int shardOf(const VoxelKey& block) { return ((block.x % kShards) + kShards) % kShards; }
 
+  // A point offered to a shard, and its block as looked up ahead of placing it (kAbsent when
+  // none was, or the block was not there yet).
+  struct Offer {
+    Eigen::Vector3f point;
+    RegionKey key;
+    uint32_t block = kAbsent;
+  };
+
   // One stripe class: its regions and counters, written by one task at a time.
   struct Shard {
     Shard() { block_index.max_load_factor(kMaxLoadFactor); }
     tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
-    ChunkedVector<Block, 6> blocks;  // 16 KB chunks
+    ChunkedVector<Block, 4, 10> blocks;  // 16 blocks (4 KB) growing to 1024 (260 KB) a chunk
     std::vector<uint32_t> free_blocks;
-    ChunkedVector<Region, 8> slots;  // 16 KB chunks
-    PointRuns runs;                  // the regions' points past their first kInline
+    ChunkedVector<Region, 6, 12> slots;  // 64 regions (4 KB) growing to 4096 (256 KB) a chunk
+    PointRuns runs;                      // the regions' points past their first kInline
     std::vector<uint32_t> free_slots;
     size_t regions = 0, points = 0;
     size_t refused = 0, crowded_out = 0, full_out = 0;
     std::vector<uint32_t> offered;       // this update: indices of the points in this shard
+    std::vector<Offer> plan;             // this update: those points with their region keys
     std::vector<Eigen::Vector3f> added;  // this update: the points kept, in order
 
     uint32_t findBlock(const VoxelKey& b) const {
@@ -191,7 +200,8 @@ struct StaticMap::Impl {
       size_t bytes = block_index.bucket_count() * (sizeof(std::pair<VoxelKey, uint32_t>) + 4);
       bytes += blocks.memoryBytes() + free_blocks.capacity() * sizeof(uint32_t);
       bytes += slots.memoryBytes() + free_slots.capacity() * sizeof(uint32_t);
-      bytes += offered.capacity() * sizeof(uint32_t) + added.capacity() * sizeof(Eigen::Vector3f);
+      bytes += offered.capacity() * sizeof(uint32_t) + plan.capacity() * sizeof(Offer) +
+               added.capacity() * sizeof(Eigen::Vector3f);
       return bytes + runs.memoryBytes();
     }
   };
@@ -283,15 +293,41 @@ struct StaticMap::Impl {
 
   // Offers shard s its points of this update, in input order. With a cap, the map's total is
   // checked point by point (only while no other shard is being filled).
+  //
+  // Consecutive points rarely share a region (a VLP-16 cloud lists its rings column by column),
+  // so each point's block slot and region are cache misses, one waiting for the other. They are
+  // prefetched: the block kBlockAhead points ahead, the region kRegionAhead ahead. Only hints:
+  // each point is placed with fresh lookups, so blocks and regions made meanwhile count.
   void fill(int s, std::optional<size_t> cap) {
+    constexpr size_t kBlockAhead = 16, kRegionAhead = 8;
     Shard& shard = shards[s];
     const int n = cells_per_edge;
     RegionCache recent;  // made after the removals: every block it learns stays valid
+    std::vector<Offer>& plan = shard.plan;
+    plan.clear();
     for (const uint32_t i : shard.offered) {
       const Eigen::Vector3f f = (*offered)[i].cast<float>();
-      const std::optional<RegionKey> key_of = regionOf(f, inverse_region);
-      if (!key_of) continue;
-      const RegionKey& k = *key_of;
+      if (const std::optional<RegionKey> k = regionOf(f, inverse_region))
+        plan.push_back(Offer{f, *k, kAbsent});
+    }
+    for (size_t j = 0; j < plan.size(); ++j) {
+      if (j + kBlockAhead < plan.size()) {
+        Offer& ahead = plan[j + kBlockAhead];
+        const VoxelKey b = blockKeyOf(ahead.key);
+        ahead.block = findBlock(b, recent);
+        if (ahead.block != kAbsent)
+          __builtin_prefetch(&shard.blocks[ahead.block].slots[placeInBlock(ahead.key, b)]);
+      }
+      if (j + kRegionAhead < plan.size()) {
+        const Offer& ahead = plan[j + kRegionAhead];
+        if (ahead.block != kAbsent) {
+          const uint32_t slot =
+              shard.blocks[ahead.block].slots[placeInBlock(ahead.key, blockKeyOf(ahead.key))];
+          if (slot != kAbsent) __builtin_prefetch(&shard.slots[slot]);
+        }
+      }
+      const Eigen::Vector3f& f = plan[j].point;
+      const RegionKey& k = plan[j].key;
       const VoxelKey b = blockKeyOf(k);
       const uint32_t block = findBlock(b, recent);
       uint32_t slot = block == kAbsent ? kAbsent : shard.blocks[block].slots[placeInBlock(k, b)];
