@@ -29,6 +29,7 @@ add_library(stlio_core STATIC
   src/short_term_static_map.cpp
   src/point_runs.cpp
   src/static_map.cpp
+  src/static_map_fill.cpp
   src/static_map_replica.cpp
   src/label_upsampling.cpp
   src/spatial_consistency.cpp

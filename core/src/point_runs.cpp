@@ -57,16 +57,6 @@ void PointRuns::append(uint32_t& first, uint8_t& size_class, uint32_t count,
 
 void PointRuns::release(uint32_t first, uint8_t size_class) { free_[size_class].push_back(first); }
 
-void PointRuns::shrinkToFit(uint32_t& first, uint8_t& size_class, uint32_t count) {
-  const uint8_t fit = classFor(count);
-  if (fit >= size_class) return;
-  const uint32_t moved = allocate(fit);
-  std::copy_n(data(first), count, mutableData(moved));
-  release(first, size_class);
-  first = moved;
-  size_class = fit;
-}
-
 size_t PointRuns::memoryBytes() const {
   size_t bytes = points_.memoryBytes();
   for (const std::vector<uint32_t>& free : free_) bytes += free.capacity() * sizeof(uint32_t);

@@ -1,8 +1,8 @@
 #pragma once
 // Many short runs of contiguous points (a static-map region's points beyond the few it holds
-// inline) in one pool of fixed-size chunks. A run lives in a size class (2 to 64 points, steps
-// of about 1.5x); when it fills up it moves to the next class, and the range it left goes to a
-// free list of its class that later runs reuse.
+// inline) in one pool. A run lives in a size class (2 to 64 points, steps of about 1.5x); when
+// it fills up it moves to the next class, and the range it left goes to a free list of its class
+// that later runs reuse. A run's class is thus always the smallest that holds it.
 //
 // Hand-written because a std::vector per run costs more than the points it holds here: a region
 // keeps a few points (a float point is 12 bytes), and a vector adds a 24-byte header, a 16-byte
@@ -33,8 +33,6 @@ class PointRuns {
   void append(uint32_t& first, uint8_t& size_class, uint32_t count, const Eigen::Vector3f& p);
   // Gives a run of `count` > 0 points back.
   void release(uint32_t first, uint8_t size_class);
-  // Moves a run of `count` > 0 points to the smallest class that holds them.
-  void shrinkToFit(uint32_t& first, uint8_t& size_class, uint32_t count);
   size_t memoryBytes() const;  // the chunks and free lists, as allocated
 
  private:
