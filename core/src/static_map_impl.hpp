@@ -25,7 +25,7 @@ namespace stlio {
 // line: its cell mask, its first four points and where the rest are (a run in its shard's
 // PointRuns). Half the regions hold four points or fewer, so the cell test and the spacing search
 // over a region cost one cache miss, not two (mask, then a separate point array), and a point
-// takes 23 bytes, not 34 (a std::vector per region; 20 s of the street walk, VLP-16).
+// about 23 bytes in use, not 31 (a std::vector per region; 20 s of the street walk, VLP-16).
 //
 // The index is two-level: blocks of 4 x 4 x 4 regions in a hash map, each block an array of its
 // regions' slots. A scan touches tens of thousands of regions, most of them for the first time
