@@ -4,10 +4,10 @@
 // doubling that holds the old and the new array at once and copies every element in the middle
 // of a scan (for the static map's regions, tens of MB after an hour), and an element's address
 // stays valid. Elements are constructed as they are appended, so a chunk's pages become resident
-// only as it fills. Chunks are large because jemalloc gives each large allocation one page more
-// than asked (opt.cache_oblivious): with 16 KB chunks the static map's resident set was 10 MB
-// above its heap. Indexing costs a branch, a bit scan and a load from a chunk table small enough
-// to stay in cache. Hand-written: std::deque's chunks are 512 bytes (eight regions), so its table
+// only as it fills. Chunks grow large because jemalloc gives each large allocation one page
+// more than asked (opt.cache_oblivious): a quarter more for a 16 KB chunk, under 2 % for 256 KB.
+// Indexing costs a branch, a bit scan and a load from a chunk table small enough to stay in
+// cache. Hand-written: std::deque's chunks are 512 bytes (eight regions), so its table
 // would be as large as a cache and indexing it a miss of its own.
 #include <cstddef>
 #include <memory>
