@@ -24,6 +24,20 @@ class ChunkedVector {
   static_assert(std::is_trivially_destructible_v<T>, "ChunkedVector: never destroys elements");
 
  public:
+  ChunkedVector() = default;
+  // A moved-from vector is empty.
+  ChunkedVector(ChunkedVector&& o) noexcept
+      : chunks_(std::move(o.chunks_)),
+        size_(std::exchange(o.size_, 0)),
+        capacity_(std::exchange(o.capacity_, 0)) {}
+  ChunkedVector& operator=(ChunkedVector&& o) noexcept {
+    chunks_ = std::move(o.chunks_);
+    o.chunks_.clear();
+    size_ = std::exchange(o.size_, 0);
+    capacity_ = std::exchange(o.capacity_, 0);
+    return *this;
+  }
+
   T& operator[](size_t i) {
     const auto [chunk, offset] = locate(i);
     return chunks_[chunk].get()[offset];

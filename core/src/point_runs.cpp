@@ -21,6 +21,9 @@ uint32_t PointRuns::allocate(uint8_t size_class) {
     return first;
   }
   const uint32_t need = kCapacity[size_class];
+  // Checked first: the offsets of what is left of the last chunk must fit 32 bits as well.
+  if (points_.size() + points_.roomInChunk() + need > (uint64_t{1} << 32))
+    throw std::length_error("PointRuns: more than 2^32 points");
   if (points_.roomInChunk() < need) {
     // What is left of the last chunk goes to the free lists, largest classes first (every
     // capacity is even, and so is every chunk's size: nothing is lost).
@@ -32,8 +35,6 @@ uint32_t PointRuns::allocate(uint8_t size_class) {
       left -= kCapacity[c];
     }
   }
-  if (points_.size() + need > (uint64_t{1} << 32))
-    throw std::length_error("PointRuns: more than 2^32 points");
   const uint32_t first = static_cast<uint32_t>(points_.size());
   for (uint32_t i = 0; i < need; ++i) points_.emplace_back();  // in one chunk: room checked above
   return first;

@@ -60,6 +60,9 @@ void StaticMap::Impl::fill(int s, std::optional<size_t> cap) {
     if (const std::optional<RegionKey> k = regionOf(f, inverse_region))
       plan.push_back(Offer{f, *k, kAbsent});
   }
+  // The first points' blocks, which the loop's block stage does not reach.
+  for (size_t j = 0; j < std::min(kBlockAhead, plan.size()); ++j)
+    plan[j].block = findBlock(blockKeyOf(plan[j].key), recent);
   for (size_t j = 0; j < plan.size(); ++j) {
     if (j + kBlockAhead < plan.size()) {
       Offer& ahead = plan[j + kBlockAhead];
@@ -102,8 +105,8 @@ void StaticMap::Impl::fill(int s, std::optional<size_t> cap) {
     }
     if (crowded(f, g, shard, slot == kAbsent ? nullptr : &shard.slots[slot], recent)) {
       ++shard.crowded_out;
-      // At full_after the region is full: it keeps what it holds (its run has no slack to give
-      // back: a run's class is always the smallest that holds it).
+      // At full_after the region is full: it keeps what it holds, its run as it is (already in
+      // the smallest class that holds it; a run is not shrunk in place).
       if (slot != kAbsent && full_after > 0) ++shard.slots[slot].crowded_in_row;
       continue;
     }

@@ -98,9 +98,10 @@ struct StaticMap::Impl {
   // A slot for "no region", in blocks and in the lookup cache (which remembers absences too: a
   // block created later in the same pass is put into the cache, replacing it).
   static constexpr uint32_t kAbsent = RegionCache::kNone - 1;
+  // 256 bytes, a power of two as jemalloc's size classes are: the count of regions it holds is
+  // kept apart (Shard::block_regions), or every chunk of blocks would waste a fifth.
   struct Block {
     std::array<uint32_t, kBlockRegions> slots;  // per region of the block, kAbsent for none
-    uint32_t regions = 0;
   };
 
   // Region key -> its block's key and its place in the block.
@@ -126,7 +127,8 @@ struct StaticMap::Impl {
   struct Shard {
     Shard() { block_index.max_load_factor(static_map_detail::kMaxLoadFactor); }
     tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> block_index;
-    ChunkedVector<Block, 4, 10> blocks;  // 16 blocks (4 KB) growing to 1024 (260 KB) a chunk
+    ChunkedVector<Block, 4, 10> blocks;  // 16 blocks (4 KB) growing to 1024 (256 KB) a chunk
+    std::vector<uint8_t> block_regions;  // per block: the regions it holds, 1 to 64
     std::vector<uint32_t> free_blocks;
     ChunkedVector<Region, 6, 12> slots;  // 64 regions (4 KB) growing to 4096 (256 KB) a chunk
     PointRuns runs;                      // the regions' points past their first kInline
@@ -155,17 +157,18 @@ struct StaticMap::Impl {
         if (free_blocks.empty()) {
           block = static_cast<uint32_t>(blocks.size());
           blocks.emplace_back();
+          block_regions.push_back(0);
         } else {
           block = free_blocks.back();
           free_blocks.pop_back();
         }
         blocks[block].slots.fill(kAbsent);
-        blocks[block].regions = 0;
+        block_regions[block] = 0;
         block_index.emplace(b, block);
         recent.put(b, block);
       }
       blocks[block].slots[placeInBlock(k, b)] = slot;
-      ++blocks[block].regions;
+      ++block_regions[block];
       ++regions;
       return slot;
     }
@@ -183,7 +186,7 @@ struct StaticMap::Impl {
       free_slots.push_back(slot);
       slot = kAbsent;
       --regions;
-      if (--block.regions == 0) {
+      if (--block_regions[it->second] == 0) {
         free_blocks.push_back(it->second);
         block_index.erase(it);
       }
@@ -192,7 +195,8 @@ struct StaticMap::Impl {
     size_t memoryBytes() const {
       // A robin_map bucket: the value and its distance from the ideal bucket, padded.
       size_t bytes = block_index.bucket_count() * (sizeof(std::pair<VoxelKey, uint32_t>) + 4);
-      bytes += blocks.memoryBytes() + free_blocks.capacity() * sizeof(uint32_t);
+      bytes += blocks.memoryBytes() + block_regions.capacity() +
+               free_blocks.capacity() * sizeof(uint32_t);
       bytes += slots.memoryBytes() + free_slots.capacity() * sizeof(uint32_t);
       bytes += offered.capacity() * sizeof(uint32_t) + plan.capacity() * sizeof(Offer) +
                added.capacity() * sizeof(Eigen::Vector3f);

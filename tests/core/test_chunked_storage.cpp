@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "chunked_vector.hpp"
@@ -33,6 +34,23 @@ TEST_CASE("chunked vector: elements keep their values and addresses across chunk
   size_t seen = 0;
   v.forEach([&](const uint32_t& x) { seen += x == seen * 7 + 1; });
   CHECK(seen == 100);
+}
+
+TEST_CASE("chunked vector: a moved-from vector is empty and can grow again") {
+  ChunkedVector<uint32_t, 2, 4> a;
+  for (uint32_t i = 0; i < 30; ++i) a.emplace_back() = i;
+  ChunkedVector<uint32_t, 2, 4> b(std::move(a));
+  REQUIRE(b.size() == 30);
+  CHECK(b[29] == 29);
+  CHECK(a.size() == 0);
+  CHECK(a.capacity() == 0);
+  a.emplace_back() = 7;
+  CHECK(a[0] == 7);
+  a = std::move(b);
+  REQUIRE(a.size() == 30);
+  CHECK(a[17] == 17);
+  CHECK(b.size() == 0);
+  CHECK(b.memoryBytes() == 0);
 }
 
 TEST_CASE("point runs: runs keep their points as they grow, move and are reused") {

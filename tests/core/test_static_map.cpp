@@ -275,7 +275,9 @@ TEST_CASE("static map: memoryBytes follows the points, in the map and in its rep
   const size_t replica_full = replica.memoryBytes();
   replica.apply(map.update({}, points));
   CHECK(map.size() == 0);
-  CHECK(map.memoryBytes() < full + 625 * 16);  // 625 regions of 16 points
+  // 625 regions of 16 points freed: per region a slot and a run, per block an index, on free
+  // lists that may have doubled.
+  CHECK(map.memoryBytes() < full + 2 * (2 * 625 + 625) * sizeof(uint32_t));
   CHECK(replica.memoryBytes() < replica_full - 10000 * sizeof(Eigen::Vector3f));
 }
 
