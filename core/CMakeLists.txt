@@ -18,6 +18,7 @@ add_library(stlio_core STATIC
   src/temporal_window_map.cpp
   src/spatio_temporal_normal.cpp
   src/stability_classifier.cpp
+  src/scan_surfaces.cpp
   src/scan_consensus.cpp
   src/temporal_moment_grid.cpp
   src/dbscan.cpp

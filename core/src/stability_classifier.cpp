@@ -1,6 +1,7 @@
 #include "stlio/core/stability_classifier.hpp"
 
 #include "scan_consensus.hpp"
+#include "scan_surfaces.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -21,6 +22,7 @@ StabilityClassifier::StabilityClassifier(const StabilityConfig& config)
   // i.e. where no static structure was seen near the point.
   coarse_normal_.max_time_residual_share = std::numeric_limits<double>::infinity();
   consensus_ = std::make_unique<ScanConsensus>();
+  surfaces_ = std::make_unique<ScanSurfaces>();
   if (config.neighbours < 1) throw std::invalid_argument("StabilityClassifier: neighbours < 1");
   if (!(config.search_radius > 0.0) || !(config.normal.max_distance > 0.0))
     throw std::invalid_argument("StabilityClassifier: search radii must be positive");
@@ -42,12 +44,15 @@ void StabilityClassifier::reset(std::vector<Eigen::Vector3d> body_points,
     PointCache& c = cache_[i];
     c.fetched = c.coarse = false;
     c.level = 0;
+    c.surface_known = false;
     c.moments.query_time = times[i];
   }
   raw_.assign(body_.size(), Stability::kUnreliable);
   stability_ = raw_;
   if (config_.consensus_cell > 0) consensus_->build(body_, config_.consensus_cell);
+  surfaces_built_ = false;
   d_abs_.assign(body_.size(), 0.f);
+  rescued_.assign(body_.size(), 0);
   searches_.assign(body_.size(), 0);
   fits_.assign(body_.size(), 0);
 }
@@ -64,11 +69,20 @@ void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world, 
   c.last_query = world;
   const SpatioTemporalNormalConfig& nc = c.coarse ? coarse_normal_ : config_.normal;
   SpatioTemporalNormal n = normalWithQuery(c.moments, world, nc);
+  rescued_[i] = 0;
   if (n.reliable && n.d_abs > config_.threshold) {
-    if (const std::optional<NeighbourhoodMoments> recent = recheck(c, world)) {
+    if (const std::optional<NeighbourhoodMoments> recent = recheck(i, c, world)) {
       const SpatioTemporalNormal r = normalWithQuery(*recent, world, nc);
-      if (r.reliable && r.d_abs <= config_.threshold) n = r;
+      if (r.reliable && r.d_abs <= config_.threshold) {
+        n = r;
+        rescued_[i] = 1;
+      }
     }
+  }
+  if (!n.reliable && !c.coarse && config_.partial_threshold > 0 && c.moments.frames >= 1 &&
+      c.moments.neighbours >= nc.min_neighbours) {
+    const SpatioTemporalNormal p = normalWithQuery(c.moments, world, coarse_normal_);
+    if (p.reliable && p.d_abs > config_.partial_threshold) n = p;
   }
   if (fits_[i] < UINT16_MAX) ++fits_[i];
   d_abs_[i] = static_cast<float>(n.d_abs);
@@ -114,7 +128,7 @@ void StabilityClassifier::classify(const TemporalWindowMap& window,
         c.moments = gatherMoments(world, c.moments.query_time, nb, config_.normal);
         return true;
       },
-      [](const PointCache&, const Eigen::Vector3d&) {
+      [](size_t, PointCache&, const Eigen::Vector3d&) {
         return std::optional<NeighbourhoodMoments>{};
       });
 }
@@ -129,6 +143,11 @@ void StabilityClassifier::classify(const std::vector<const TemporalMomentGrid*>&
     return;
   }
   const SpatioTemporalNormalConfig& fine = config_.normal;
+  if (config_.surface_tolerance > 0 && !surfaces_built_) {
+    surfaces_->build(body_, levels.front()->config().cell_size);
+    surfaces_built_ = true;
+  }
+  const Eigen::Matrix3d world_R_body = world_T_body.rotation();
   classifyAll(
       world_T_body,
       [&](PointCache& c, const Eigen::Vector3d& world) {
@@ -160,10 +179,21 @@ void StabilityClassifier::classify(const std::vector<const TemporalMomentGrid*>&
         }
         return true;
       },
-      [&](const PointCache& c,
+      [&](size_t i, PointCache& c,
           const Eigen::Vector3d& world) -> std::optional<NeighbourhoodMoments> {
-        if (!(config_.recent_seconds > 0) || c.coarse) return std::nullopt;
+        if (c.coarse) return std::nullopt;
         const double t = c.moments.query_time;
+        if (config_.surface_tolerance > 0) {
+          if (!c.surface_known) {
+            c.surface = surfaces_->normalAt(body_[i], config_.surface_min_points,
+                                            config_.surface_max_flatness);
+            c.surface_known = true;
+          }
+          if (!c.surface) return std::nullopt;
+          return levels[c.level]->momentsOnSurface(
+              world, t, fine.time_scale, world_R_body * *c.surface, config_.surface_tolerance);
+        }
+        if (!(config_.recent_seconds > 0)) return std::nullopt;
         return levels[c.level]->moments(world, t, fine.time_scale, t - config_.recent_seconds);
       });
 }

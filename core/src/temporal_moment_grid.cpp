@@ -256,9 +256,12 @@ void TemporalMomentGrid::expire(double now) {
   while (!impl_->frames.empty() && impl_->frames.front().time < oldest_kept) popOldestFrame();
 }
 
-NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, double query_time,
-                                                 double time_scale, double since) const {
-  const bool all_frames = !(since > -std::numeric_limits<double>::infinity());
+// The moments of the block around q: whole cells' aggregates, or with `per_frame` the shares
+// frame by frame that keep(frame, share, shift of the share's origin from q) accepts.
+template <class Keep>
+NeighbourhoodMoments TemporalMomentGrid::gather(const Eigen::Vector3d& q, double query_time,
+                                                double time_scale, bool per_frame,
+                                                const Keep& keep) const {
   NeighbourhoodMoments out;
   out.origin = q;
   out.query_time = query_time;
@@ -276,7 +279,7 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
         const Cell& c = impl_->cells[it->second];
         Eigen::Vector4d shift;
         shift.head<3>() = (Eigen::Vector3d(k.x, k.y, k.z).array() + 0.5) * size - q.array();
-        if (all_frames) {
+        if (!per_frame) {
           shift(3) = c.ref_time - query_time;
           total.add(c.all, shift, 1.0);
           bits |= c.frame_bits;
@@ -284,9 +287,10 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
         }
         for (size_t i = c.first; i < c.shares.size(); ++i) {
           const Frame& f = impl_->frameOf(c.shares[i]);
-          if (f.time < since) continue;
+          const Moments& m = f.shares[c.shares[i].index].moments;
           shift(3) = f.time - query_time;
-          total.add(f.shares[c.shares[i].index].moments, shift, 1.0);
+          if (!keep(f.time, m, shift)) continue;
+          total.add(m, shift, 1.0);
           bits |= frameBit(f.id);
         }
       }
@@ -296,6 +300,31 @@ NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, doubl
   out.neighbours = static_cast<int>(std::lround(total.count));
   out.frames = static_cast<int>(std::bitset<64>(bits).count());
   return out;
+}
+
+NeighbourhoodMoments TemporalMomentGrid::moments(const Eigen::Vector3d& q, double query_time,
+                                                 double time_scale, double since) const {
+  const bool all_frames = !(since > -std::numeric_limits<double>::infinity());
+  return gather(q, query_time, time_scale, !all_frames,
+                [since](double frame_time, const Moments&, const Eigen::Vector4d&) {
+                  return frame_time >= since;
+                });
+}
+
+NeighbourhoodMoments TemporalMomentGrid::momentsOnSurface(const Eigen::Vector3d& q,
+                                                          double query_time, double time_scale,
+                                                          const Eigen::Vector3d& normal,
+                                                          double tolerance) const {
+  const double tolerance2 = tolerance * tolerance;
+  return gather(q, query_time, time_scale, true,
+                [&](double, const Moments& m, const Eigen::Vector4d& shift) {
+                  // Mean squared distance of the share's points from the plane through q:
+                  // (n.v + a)^2 summed over the points v (about the share's origin), a = n.shift.
+                  const double a = normal.dot(shift.head<3>());
+                  const double nsn = normal.dot(m.outer.topLeftCorner<3, 3>() * normal);
+                  const double ns = normal.dot(m.sum.head<3>());
+                  return nsn + 2 * a * ns + m.count * a * a <= tolerance2 * m.count;
+                });
 }
 
 size_t TemporalMomentGrid::pointCount() const { return impl_->points; }

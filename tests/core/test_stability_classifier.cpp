@@ -257,3 +257,70 @@ TEST_CASE("stability: the result does not depend on the thread count") {
   CHECK(one.first == four.first);
   CHECK(one.second == four.second);
 }
+
+namespace {
+
+// A road z = 0 over x in [-3, 3] seen for `frames` frames, the first of which also holds a
+// vertical face x = 0 over it (y in [-3, 3], z in [0, 1.5]) with the road beyond it hidden:
+// what a vehicle leaves as it drives off. The query is the road of the next frame near the face.
+Scene uncoveredRoad(int frames) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), h(0.0, 1.5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  Scene s;
+  s.grids.emplace_back(TemporalMomentGridConfig{1.5, 0.5});
+  for (int f = 0; f < frames; ++f) {
+    const double t = kEpoch + kPeriod * f;
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < 1500; ++i) {
+      const Eigen::Vector3d p(u(rng), u(rng), noise(rng));
+      if (f > 0 || p.x() < 0) pts.push_back(p);
+    }
+    if (f == 0)
+      for (int i = 0; i < 800; ++i) pts.emplace_back(noise(rng), u(rng), h(rng));
+    s.grids.front().insertFrame(t, pts, std::vector<double>(pts.size(), t));
+  }
+  std::uniform_real_distribution<double> near(-0.6, 0.6);
+  for (int i = 0; i < 300; ++i) s.query.emplace_back(near(rng), 0.5 * u(rng), noise(rng));
+  s.query_times.assign(s.query.size(), kEpoch + kPeriod * frames);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("stability: the road a vehicle uncovers is judged against its own surface") {
+  const Scene road = uncoveredRoad(5);
+  StabilityConfig plain;
+  plain.consensus_cell = 0;
+  StabilityClassifier without(plain);
+  without.reset(road.query, road.query_times);
+  without.classify(road.levels(), Eigen::Isometry3d::Identity());
+  StabilityConfig own = plain;
+  own.surface_tolerance = 0.1;
+  StabilityClassifier with(own);
+  with.reset(road.query, road.query_times);
+  with.classify(road.levels(), Eigen::Isometry3d::Identity());
+  const int n = static_cast<int>(road.query.size());
+  INFO("unstable: window " << countOf(without, Stability::kUnstable) << ", own surface "
+                           << countOf(with, Stability::kUnstable) << " of " << n);
+  CHECK(countOf(without, Stability::kUnstable) > n / 4);  // the face's pass tilts the 4-D fit
+  CHECK(countOf(with, Stability::kUnstable) < n / 50);
+  CHECK(countOf(with, Stability::kStable) > 9 * n / 10);
+}
+
+TEST_CASE("stability: a surface moving along its normal stays unstable against its own surface") {
+  // Its earlier frames lie off its current plane: too few are left to call it stable.
+  StabilityConfig own;
+  own.consensus_cell = 0;
+  own.surface_tolerance = 0.1;
+  for (double v : {0.3, 0.5, 1.0, 3.0}) {
+    const Scene s = movingPlane(v, 10, {0.5, 2.0});
+    StabilityClassifier c(own);
+    c.reset(s.query, s.query_times);
+    c.classify(s.levels(), Eigen::Isometry3d::Identity());
+    INFO("v = " << v);
+    CHECK(countOf(c, Stability::kStable) == 0);
+    // At 3 m/s the fine neighbourhood's few frames leave it unreliable, with or without.
+    if (v <= 1.0) CHECK(countOf(c, Stability::kUnstable) > static_cast<int>(0.9 * s.query.size()));
+  }
+}

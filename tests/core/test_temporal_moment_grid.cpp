@@ -245,3 +245,42 @@ TEST_CASE("moment grid: frame counts follow expiry, with fewer and more than 64 
     }
   }
 }
+
+TEST_CASE("moment grid: on-surface moments keep the frames' shares that lie on the plane") {
+  // Frames 0-3: the plane z = 0.1; frame 4 adds a vertical face x = 0.3 over it (what passes
+  // over a road). About q = (0.3, 0.3, 0.1) with the normal z, within 0.1 m the shares holding
+  // the face are dropped (its points lie 0.1 - 0.35 m above the plane) and the plane's kept.
+  const double cell = 0.5;
+  TemporalMomentGrid grid(TemporalMomentGridConfig{1.5, cell});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.02, 0.98);  // inside the block's cells 0 and 1
+  for (int f = 0; f < 5; ++f) {
+    const double t = kEpoch + 0.1 * f;
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < 60; ++i) pts.emplace_back(u(rng), u(rng), 0.1);
+    if (f == 4) {
+      std::vector<Eigen::Vector3d> face;
+      for (int i = 0; i < 40; ++i) face.emplace_back(0.3, u(rng), 0.2 + 0.25 * u(rng));
+      pts.insert(pts.end(), face.begin(), face.end());
+    }
+    grid.insertFrame(t, pts, std::vector<double>(pts.size(), t));
+  }
+  // Frame 4's shares of the cells at z < 0.5 mix plane and face points: those go whole or stay
+  // whole, so at least the 4 x 60 points of frames 0-3 are kept.
+  const Eigen::Vector3d q(0.3, 0.3, 0.1);
+  const double tq = kEpoch + 0.5;
+  const NeighbourhoodMoments all = grid.moments(q, tq, 1.0);
+  const NeighbourhoodMoments on = grid.momentsOnSurface(q, tq, 1.0, Eigen::Vector3d::UnitZ(), 0.1);
+  CHECK(all.neighbours == 5 * 60 + 40);
+  CHECK(all.frames == 5);
+  CHECK(on.neighbours < all.neighbours);
+  CHECK(on.neighbours >= 4 * 60);
+  // What is kept lies on the plane: no spread along z.
+  CHECK(on.sum_outer(2, 2) / on.neighbours < 1e-9);
+  // A huge tolerance keeps everything, and equals the plain moments.
+  checkSame(grid.momentsOnSurface(q, tq, 1.0, Eigen::Vector3d::UnitZ(), 100.0), all, 1e-6);
+  // A plane displaced by more than the tolerance is not this surface.
+  const NeighbourhoodMoments off = grid.momentsOnSurface(Eigen::Vector3d(0.3, 0.3, 0.35), tq, 1.0,
+                                                         Eigen::Vector3d::UnitZ(), 0.1);
+  CHECK(off.neighbours == 0);
+}

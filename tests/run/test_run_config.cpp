@@ -254,6 +254,20 @@ TEST_CASE("dynamic: keys reach the config, bad values are errors naming the key"
   CHECK_FALSE(c.lio.dynamic.register_unreliable);
   CHECK(c.lio.dynamic.neighbourhood == Neighbourhood::kNearest);
   CHECK(run::parseRunConfig("dynamic: {mode: off}", "test").lio.dynamic.mode == DynamicMode::kOff);
+  const StabilityConfig own =
+      run::parseRunConfig(
+          "dynamic: {surface_tolerance: 0.1, surface_min_points: 8, surface_max_flatness: 0.2}",
+          "test")
+          .lio.dynamic.stability;
+  CHECK(own.surface_tolerance == 0.1);
+  CHECK(own.surface_min_points == 8);
+  CHECK(own.surface_max_flatness == 0.2);
+  CHECK_THAT(errorOf("dynamic: {surface_tolerance: -0.1}"),
+             Catch::Contains("dynamic.surface_tolerance"));
+  CHECK_THAT(errorOf("dynamic: {surface_min_points: 2}"),
+             Catch::Contains("dynamic.surface_min_points"));
+  CHECK_THAT(errorOf("dynamic: {surface_max_flatness: 1.5}"),
+             Catch::Contains("dynamic.surface_max_flatness"));
   CHECK(run::parseRunConfig("", "test").lio.dynamic.mode == DynamicMode::kJoint);
 
   CHECK_THAT(errorOf("dynamic: {mode: fast}"),

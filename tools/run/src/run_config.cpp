@@ -220,6 +220,12 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
     throw ConfigError(m.where("consensus_share") + ": a share, at most 1");
   s.consensus_min_points = m.integer("consensus_min_points", s.consensus_min_points, 1, 100000);
   s.recent_seconds = m.nonNegative("recent_seconds", s.recent_seconds);
+  s.surface_tolerance = m.nonNegative("surface_tolerance", s.surface_tolerance);
+  s.partial_threshold = m.nonNegative("partial_threshold", s.partial_threshold);
+  s.surface_min_points = m.integer("surface_min_points", s.surface_min_points, 3, 100000);
+  s.surface_max_flatness = m.positive("surface_max_flatness", s.surface_max_flatness);
+  if (s.surface_max_flatness > 1.0)
+    throw ConfigError(m.where("surface_max_flatness") + ": an eigenvalue ratio, at most 1");
   s.normal.min_time_std = m.positive("min_time_std", s.normal.min_time_std);
   s.normal.max_time_residual_share =
       m.positive("max_time_residual_share", s.normal.max_time_residual_share);

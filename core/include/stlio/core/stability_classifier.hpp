@@ -54,6 +54,16 @@ struct StabilityConfig {
   // Off by default: in the tunnel scenario 0.35 s cuts the false exclusions from 26 to 15 % but
   // triples the error, letting traces of the truck back in.
   double recent_seconds = 0.0;
+  // Cells: a point unstable over the window is judged again against the earlier frames of its
+  // own surface only (0: never), and stable if that says so: per frame and cell, the window's
+  // points within this distance (m, root mean square) of the plane that the current scan's
+  // points around it span. What passed through the neighbourhood earlier (the rear face of a
+  // vehicle over the road it uncovers) lies off that plane; a surface moving along its normal
+  // leaves its earlier frames off it too, so the fit keeps too few frames to call it stable.
+  double surface_tolerance = 0.0;
+  double partial_threshold = 0.0;
+  int surface_min_points = 6;         // current-scan points a plane needs
+  double surface_max_flatness = 0.1;  // smallest / middle eigenvalue of a plane, at most
 };
 
 struct StabilityCounts {
@@ -63,6 +73,7 @@ struct StabilityCounts {
 };
 
 class ScanConsensus;
+class ScanSurfaces;
 
 class StabilityClassifier {
  public:
@@ -89,6 +100,7 @@ class StabilityClassifier {
                 const Eigen::Isometry3d& world_T_body);
 
   const std::vector<Stability>& stability() const { return stability_; }
+  const std::vector<uint8_t>& rescuedTmp() const { return rescued_; }
   const std::vector<float>& dAbs() const { return d_abs_; }  // 0 when unreliable
   StabilityCounts counts() const;
   const StabilityConfig& config() const { return config_; }
@@ -99,11 +111,13 @@ class StabilityClassifier {
     Eigen::Vector3d last_query = Eigen::Vector3d::Constant(1e300);
     std::array<GridCell, kMaxLevels> cells{};  // the point's block in every level
     bool fetched = false;
-    bool coarse = false;  // the moments come from the coarsest of several levels
-    uint8_t level = 0;    // the grid they come from
+    bool coarse = false;                     // the moments come from the coarsest of several levels
+    uint8_t level = 0;                       // the grid they come from
+    bool surface_known = false;              // `surface` computed for this scan
+    std::optional<Eigen::Vector3d> surface;  // the scan's plane normal, body frame
   };
   // Fetch(cache, world) refreshes cache.moments when the neighbourhood must be searched again.
-  // Recheck(cache, world) gives the recent-frames moments of an unstable point, or nullopt.
+  // Recheck(index, cache, world) gives the recent-frames moments of an unstable point, or nullopt.
   template <class Fetch, class Recheck>
   void classifyPoint(size_t i, const Eigen::Vector3d& world, const Fetch& fetch,
                      const Recheck& recheck);
@@ -118,7 +132,10 @@ class StabilityClassifier {
   std::vector<Stability> raw_;        // the 4-D test alone, per point
   std::vector<Stability> stability_;  // after the consensus
   std::unique_ptr<ScanConsensus> consensus_;
+  std::unique_ptr<ScanSurfaces> surfaces_;
+  bool surfaces_built_ = false;
   std::vector<float> d_abs_;
+  std::vector<uint8_t> rescued_;
   std::vector<uint16_t> searches_, fits_;  // per point since reset(): counters without atomics
 };
 

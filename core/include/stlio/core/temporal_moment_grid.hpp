@@ -55,6 +55,12 @@ class TemporalMomentGrid {
   NeighbourhoodMoments moments(const Eigen::Vector3d& q, double query_time, double time_scale,
                                double since = -std::numeric_limits<double>::infinity()) const;
 
+  // The same, frame by frame, over the frames' shares of the block whose points lie on the plane
+  // through q of unit `normal`: within `tolerance` (m) of it, root mean square per share.
+  NeighbourhoodMoments momentsOnSurface(const Eigen::Vector3d& q, double query_time,
+                                        double time_scale, const Eigen::Vector3d& normal,
+                                        double tolerance) const;
+
   size_t pointCount() const;
   size_t frameCount() const;
   size_t cellCount() const;
@@ -65,6 +71,9 @@ class TemporalMomentGrid {
 
  private:
   void popOldestFrame();
+  template <class Keep>
+  NeighbourhoodMoments gather(const Eigen::Vector3d& q, double query_time, double time_scale,
+                              bool per_frame, const Keep& keep) const;
   struct Impl;
   TemporalMomentGridConfig config_;
   std::unique_ptr<Impl> impl_;
