@@ -52,7 +52,6 @@ void StabilityClassifier::reset(std::vector<Eigen::Vector3d> body_points,
   if (config_.consensus_cell > 0) consensus_->build(body_, config_.consensus_cell);
   surfaces_built_ = false;
   d_abs_.assign(body_.size(), 0.f);
-  rescued_.assign(body_.size(), 0);
   searches_.assign(body_.size(), 0);
   fits_.assign(body_.size(), 0);
 }
@@ -69,20 +68,11 @@ void StabilityClassifier::classifyPoint(size_t i, const Eigen::Vector3d& world, 
   c.last_query = world;
   const SpatioTemporalNormalConfig& nc = c.coarse ? coarse_normal_ : config_.normal;
   SpatioTemporalNormal n = normalWithQuery(c.moments, world, nc);
-  rescued_[i] = 0;
   if (n.reliable && n.d_abs > config_.threshold) {
     if (const std::optional<NeighbourhoodMoments> recent = recheck(i, c, world)) {
       const SpatioTemporalNormal r = normalWithQuery(*recent, world, nc);
-      if (r.reliable && r.d_abs <= config_.threshold) {
-        n = r;
-        rescued_[i] = 1;
-      }
+      if (r.reliable && r.d_abs <= config_.threshold) n = r;
     }
-  }
-  if (!n.reliable && !c.coarse && config_.partial_threshold > 0 && c.moments.frames >= 1 &&
-      c.moments.neighbours >= nc.min_neighbours) {
-    const SpatioTemporalNormal p = normalWithQuery(c.moments, world, coarse_normal_);
-    if (p.reliable && p.d_abs > config_.partial_threshold) n = p;
   }
   if (fits_[i] < UINT16_MAX) ++fits_[i];
   d_abs_[i] = static_cast<float>(n.d_abs);

@@ -221,7 +221,6 @@ void readDynamic(StrictMap m, DynamicConfig& c) {
   s.consensus_min_points = m.integer("consensus_min_points", s.consensus_min_points, 1, 100000);
   s.recent_seconds = m.nonNegative("recent_seconds", s.recent_seconds);
   s.surface_tolerance = m.nonNegative("surface_tolerance", s.surface_tolerance);
-  s.partial_threshold = m.nonNegative("partial_threshold", s.partial_threshold);
   s.surface_min_points = m.integer("surface_min_points", s.surface_min_points, 3, 100000);
   s.surface_max_flatness = m.positive("surface_max_flatness", s.surface_max_flatness);
   if (s.surface_max_flatness > 1.0)

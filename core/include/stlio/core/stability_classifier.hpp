@@ -61,7 +61,6 @@ struct StabilityConfig {
   // vehicle over the road it uncovers) lies off that plane; a surface moving along its normal
   // leaves its earlier frames off it too, so the fit keeps too few frames to call it stable.
   double surface_tolerance = 0.0;
-  double partial_threshold = 0.0;
   int surface_min_points = 6;         // current-scan points a plane needs
   double surface_max_flatness = 0.1;  // smallest / middle eigenvalue of a plane, at most
 };
@@ -100,7 +99,6 @@ class StabilityClassifier {
                 const Eigen::Isometry3d& world_T_body);
 
   const std::vector<Stability>& stability() const { return stability_; }
-  const std::vector<uint8_t>& rescuedTmp() const { return rescued_; }
   const std::vector<float>& dAbs() const { return d_abs_; }  // 0 when unreliable
   StabilityCounts counts() const;
   const StabilityConfig& config() const { return config_; }
@@ -117,7 +115,8 @@ class StabilityClassifier {
     std::optional<Eigen::Vector3d> surface;  // the scan's plane normal, body frame
   };
   // Fetch(cache, world) refreshes cache.moments when the neighbourhood must be searched again.
-  // Recheck(index, cache, world) gives the recent-frames moments of an unstable point, or nullopt.
+  // Recheck(index, cache, world) gives the moments to judge an unstable point again (its recent
+  // frames, or its own surface's), or nullopt.
   template <class Fetch, class Recheck>
   void classifyPoint(size_t i, const Eigen::Vector3d& world, const Fetch& fetch,
                      const Recheck& recheck);
@@ -135,7 +134,6 @@ class StabilityClassifier {
   std::unique_ptr<ScanSurfaces> surfaces_;
   bool surfaces_built_ = false;
   std::vector<float> d_abs_;
-  std::vector<uint8_t> rescued_;
   std::vector<uint16_t> searches_, fits_;  // per point since reset(): counters without atomics
 };
 
