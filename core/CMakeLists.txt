@@ -14,6 +14,7 @@ add_library(stlio_core STATIC
   src/undistort.cpp
   src/voxel_downsample.cpp
   src/iekf_update.cpp
+  src/vehicle_prior.cpp
   src/lio.cpp
   src/temporal_window_map.cpp
   src/spatio_temporal_normal.cpp

@@ -104,6 +104,7 @@ IekfResult iekfUpdate(FilterState& state, const std::vector<RegistrationPoint>& 
     A.topLeftCorner<6, 6>() += ne.HtWH;
     Vector18d b = -prior_info * x.minus(prior);
     b.head<6>() -= ne.HtWr;
+    addVehiclePrior(x, options.gyro, options.vehicle, A, b);
     const Vector18d delta = A.ldlt().solve(b);
     x = x.plus(delta);
     conditioning(ne.HtWH.topLeftCorner<3, 3>(), &result.degeneracy_rotation,

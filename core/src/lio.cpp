@@ -236,6 +236,8 @@ struct Lio::Impl {
       options.convergence_rotation = config.convergence_rotation;
       options.convergence_translation = config.convergence_translation;
       options.min_matches = config.min_matches;
+      options.vehicle = config.vehicle;
+      if (!imu.empty()) options.gyro = imu.front().angular_velocity;
       const FilterState prior = state;
       const IekfResult r = iekfUpdate(state, reg, map, options, selector);
       registered = true;

@@ -6,7 +6,7 @@ stlio_add_test(test_core
           test_temporal_moment_grid.cpp test_stability_classifier.cpp
           test_dbscan.cpp test_short_term_static_map.cpp test_static_map.cpp
           test_spatial_consistency.cpp test_static_mapping_scenes.cpp test_label_upsampling.cpp
-          test_long_term_surface.cpp test_chunked_storage.cpp
+          test_long_term_surface.cpp test_chunked_storage.cpp test_vehicle_prior.cpp
           ${STLIO_VOXEL_MAP_TESTS}
   LIBS stlio_core TBB::tbb)
 # test_chunked_storage.cpp tests the core's private storage headers.

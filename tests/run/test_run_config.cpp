@@ -347,3 +347,44 @@ TEST_CASE("a missing config file is a ConfigError naming it") {
   CHECK_THROWS_WITH(run::loadRunConfig("/nonexistent/sensor.yaml"),
                     Catch::Contains("/nonexistent/sensor.yaml"));
 }
+
+TEST_CASE("registration.vehicle_prior: off by default, its keys reach the config") {
+  const VehiclePriorConfig off = run::parseRunConfig("", "test").lio.vehicle;
+  CHECK_FALSE(off.enabled);
+  const VehiclePriorConfig v =
+      run::parseRunConfig(
+          "registration:\n"
+          "  vehicle_prior:\n"
+          "    enabled: true\n"
+          "    velocity_sigma: 0.02\n"
+          "    reference: {translation: [-1.2, 0, -0.5], rpy_deg: [0, 0, 90]}\n",
+          "test")
+          .lio.vehicle;
+  CHECK(v.enabled);
+  CHECK(v.velocity_sigma == 0.02);
+  CHECK((v.reference_in_body - Eigen::Vector3d(-1.2, 0, -0.5)).norm() < 1e-12);
+  // The vehicle's x axis is the body's y: a body vector along y is forward in the vehicle.
+  CHECK((v.vehicle_R_body * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitX()).norm() < 1e-12);
+  CHECK_THAT(errorOf("registration: {vehicle_prior: {velocity_sigma: 0}}"),
+             Catch::Contains("registration.vehicle_prior.velocity_sigma"));
+  CHECK_THAT(
+      errorOf("registration: {vehicle_prior: {enable: true}}"),
+      Catch::Contains("registration.vehicle_prior.enable") && Catch::Contains("unknown key"));
+  CHECK_THAT(errorOf("registration: {vehicle_prior: {reference: {quaternion: [0, 0, 0, 2]}}}"),
+             Catch::Contains("registration.vehicle_prior.reference.quaternion"));
+}
+
+TEST_CASE("config/platforms: every fragment is a config by itself; vehicle.yaml sets the prior") {
+  const fs::path dir = fs::path(STLIO_SOURCE_DIR) / "config" / "platforms";
+  int fragments = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    INFO(e.path());
+    CHECK_NOTHROW(run::loadRunConfig(e.path().string()));
+    ++fragments;
+  }
+  CHECK(fragments >= 1);
+  const run::RunConfig vehicle = run::loadRunConfig((dir / "vehicle.yaml").string());
+  CHECK(vehicle.lio.vehicle.enabled);
+  CHECK(vehicle.lio.dynamic.stability.surface_tolerance > 0);
+}

@@ -19,6 +19,11 @@ import threading
 import time
 from pathlib import Path
 
+try:
+    import yaml
+except ImportError:  # only a platform merge needs it
+    yaml = None
+
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_PAIRS = ["street_walk:vlp16", "vehicle_street:os1-64", "tunnel_traffic:avia", "crowd:mid360"]
 DEFAULT_MODES = ["off", "sequential", "joint"]
@@ -55,6 +60,7 @@ def parse_args(argv):
                    help="simulated seconds (default: the scenario's own duration)")
     p.add_argument("--jobs", type=int, default=1,
                    help="pairs processed in parallel (default: %(default)s)")
+    add_platform_option(p)
     p.add_argument("--no-mode-flag", action="store_true",
                    help="do not pass --dynamic-mode to stlio-run (the config's mode is used)")
     args = p.parse_args(argv)
@@ -89,6 +95,70 @@ def scenario_file(scenario):
 
 def sensor_config(sensor):
     return REPO / "config" / "sensors" / f"{sensor}.yaml"
+
+
+def add_platform_option(parser):
+    parser.add_argument("--platform", choices=["auto", "none", "vehicle"], default="auto",
+                        help="settings merged over the sensor config: auto = "
+                             "config/platforms/vehicle.yaml for scenarios with `motion: "
+                             "vehicle`, none = the sensor config as it is (default: %(default)s)")
+
+
+def scenario_platform(scenario):
+    """`vehicle` when the scenario's trajectory is driven by a vehicle, else None."""
+    match = re.search(r"^\s+motion:\s*(\w+)", scenario_file(scenario).read_text(), re.M)
+    return "vehicle" if match and match.group(1) == "vehicle" else None
+
+
+def platform_of(args, scenario):
+    choice = getattr(args, "platform", "auto")
+    if choice == "none":
+        return None
+    return scenario_platform(scenario) if choice == "auto" else choice
+
+
+def merge_into(tree, extra):
+    for key, value in extra.items():
+        if isinstance(value, dict) and isinstance(tree.get(key), dict):
+            merge_into(tree[key], value)
+        else:
+            tree[key] = value
+    return tree
+
+
+def config_tree(args, scenario, sensor):
+    """(the sensor config merged with the pair's platform settings, a description), or
+    (None, None) when there is no platform to merge."""
+    platform = platform_of(args, scenario)
+    if platform is None:
+        return None, None
+    if yaml is None:
+        raise SystemExit("a platform merge needs python3-yaml (tools/setup.sh installs it); "
+                         "or --platform none")
+    fragment = REPO / "config" / "platforms" / f"{platform}.yaml"
+    tree = yaml.safe_load(sensor_config(sensor).read_text()) or {}
+    merge_into(tree, yaml.safe_load(fragment.read_text()) or {})
+    return tree, f"{sensor_config(sensor)} with {fragment}"
+
+
+def run_config(args, scenario, sensor, pair_dir, extra=None, name="config-run.yaml"):
+    """The config stlio-run gets: the sensor config, merged with the platform settings and with
+    `extra` (a dict) when there are any, then written to pair_dir/name."""
+    tree, what = config_tree(args, scenario, sensor)
+    if tree is None and not extra:
+        return sensor_config(sensor)
+    if tree is None:
+        if yaml is None:
+            raise SystemExit("merging a config needs python3-yaml (tools/setup.sh installs it)")
+        tree, what = yaml.safe_load(sensor_config(sensor).read_text()) or {}, \
+            str(sensor_config(sensor))
+    if extra:
+        merge_into(tree, extra)
+        what += f" and {json.dumps(extra)}"
+    path = pair_dir / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(f"# {what}\n" + yaml.safe_dump(tree, sort_keys=False))
+    return path
 
 
 def find_programs(parser, build):
@@ -211,7 +281,7 @@ def run_mode(args, scenario, sensor, mode, pair_dir):
     result = {"scenario": scenario, "sensor": sensor, "mode": mode, "status": "failed",
               "reason": "", "run_dir": str(run_dir), "eval_json": str(eval_json)}
     command = [args.programs["run"], pair_dir / "sim" / "data.bag", "--config",
-               sensor_config(sensor), "--out", run_dir, "--quiet"]
+               run_config(args, scenario, sensor, pair_dir), "--out", run_dir, "--quiet"]
     if not args.no_mode_flag:
         command += ["--dynamic-mode", mode]
     code, seconds = run_logged(command, pair_dir / "logs" / f"run-{mode}.log")

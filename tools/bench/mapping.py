@@ -33,6 +33,7 @@ def parse_args(argv):
                    help="(default: %(default)s)")
     p.add_argument("--duration", type=float, default=None,
                    help="simulated seconds (default: the scenario's own duration)")
+    ab.add_platform_option(p)
     p.add_argument("--keep-bags", action="store_true",
                    help="keep each run's outputs.bag (large: removed once evaluated by default)")
     args = p.parse_args(argv)
@@ -61,11 +62,11 @@ def run_variant(args, scenario, sensor, poses, scc, pair_dir):
     shutil.rmtree(run_dir, ignore_errors=True)
     if eval_json.exists():
         eval_json.unlink()
-    config = ab.sensor_config(sensor)
     if scc == "noscc":
-        config = pair_dir / "config-noscc.yaml"
-        config.write_text(ab.sensor_config(sensor).read_text() +
-                          "\nconsistency:\n  enabled: false\n")
+        config = ab.run_config(args, scenario, sensor, pair_dir,
+                               extra={"consistency": {"enabled": False}}, name="config-noscc.yaml")
+    else:
+        config = ab.run_config(args, scenario, sensor, pair_dir)
     command = [args.programs["run"], pair_dir / "sim" / "data.bag", "--config", config,
                "--out", run_dir, "--quiet", "--dynamic-mode", "joint"]
     if poses == "gt":

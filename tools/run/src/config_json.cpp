@@ -44,6 +44,16 @@ nlohmann::ordered_json configJson(const RunConfig& c) {
                        {"convergence_rotation", l.convergence_rotation},
                        {"convergence_translation", l.convergence_translation},
                        {"min_matches", l.min_matches}};
+  {
+    const VehiclePriorConfig& v = l.vehicle;
+    const Eigen::Quaterniond q(v.vehicle_R_body.transpose());  // body_R_vehicle
+    const Eigen::Vector3d& t = v.reference_in_body;
+    j["registration"]["vehicle_prior"] = {
+        {"enabled", v.enabled},
+        {"velocity_sigma", v.velocity_sigma},
+        {"reference",
+         {{"translation", {t.x(), t.y(), t.z()}}, {"quaternion", {q.x(), q.y(), q.z(), q.w()}}}}};
+  }
   j["health"] = {{"max_imu_gap", l.health.max_imu_gap},
                  {"max_scan_gap", l.health.max_scan_gap},
                  {"lost_after", l.health.lost_after},

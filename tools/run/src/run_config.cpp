@@ -105,6 +105,16 @@ void readRegistration(StrictMap m, LioConfig& c) {
   c.convergence_rotation = m.positive("convergence_rotation", c.convergence_rotation);
   c.convergence_translation = m.positive("convergence_translation", c.convergence_translation);
   c.min_matches = m.integer("min_matches", c.min_matches, 1, 1000000);
+  StrictMap v = m.child("vehicle_prior");
+  VehiclePriorConfig& p = c.vehicle;
+  p.enabled = v.get<bool>("enabled", p.enabled);
+  p.velocity_sigma = v.positive("velocity_sigma", p.velocity_sigma);
+  // The reference point (rear axle centre) and the vehicle's axes in the body frame, written as
+  // an extrinsic is.
+  const Eigen::Isometry3d body_T_vehicle = readExtrinsic(v.child("reference"));
+  p.vehicle_R_body = body_T_vehicle.linear().transpose();
+  p.reference_in_body = body_T_vehicle.translation();
+  v.finish();
   m.finish();
 }
 

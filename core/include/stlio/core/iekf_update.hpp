@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "stlio/core/filter_state.hpp"
+#include "stlio/core/vehicle_prior.hpp"
 #include "stlio/core/voxel_map.hpp"
 
 namespace stlio {
@@ -23,6 +24,8 @@ struct IekfOptions {
   double convergence_rotation = 1e-4;     // rad
   double convergence_translation = 1e-3;  // m
   int min_matches = 20;
+  VehiclePriorConfig vehicle;                      // off unless enabled
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();  // the latest gyro reading, for the prior
 };
 
 // Called at the start of every iteration with the pose iterate; sets use[i] = 0 to keep point i

@@ -18,6 +18,7 @@
 #include "stlio/core/scan.hpp"
 #include "stlio/core/static_mapping.hpp"
 #include "stlio/core/tracking_health.hpp"
+#include "stlio/core/vehicle_prior.hpp"
 #include "stlio/core/voxel_map.hpp"
 
 namespace stlio {
@@ -41,7 +42,8 @@ struct LioConfig {
   int max_iterations = 5;
   double convergence_rotation = 1e-4;     // rad: an iterate step below both ends the loop
   double convergence_translation = 1e-3;  // m
-  int min_matches = 20;  // fewer matched points: the scan does not update the state
+  int min_matches = 20;        // fewer matched points: the scan does not update the state
+  VehiclePriorConfig vehicle;  // a ground vehicle's motion prior (vehicle_prior.hpp); off
   VoxelMapConfig map;
   DynamicConfig dynamic;
   StaticMappingConfig mapping;  // spatial consistency check and static map

@@ -60,6 +60,10 @@ struct StabilityConfig {
   // points around it span. What passed through the neighbourhood earlier (the rear face of a
   // vehicle over the road it uncovers) lies off that plane; a surface moving along its normal
   // leaves its earlier frames off it too, so the fit keeps too few frames to call it stable.
+  // Off by default: in the tunnel scenario 0.1 cuts the false exclusions from 27 to 8 %, but the
+  // road near the sensor it returns to the registration makes the along-track estimate drift
+  // unless a vehicle motion prior holds it (vehicle_prior.hpp, config/platforms/vehicle.yaml),
+  // and walkers lose a point of recall.
   double surface_tolerance = 0.0;
   int surface_min_points = 6;         // current-scan points a plane needs
   double surface_max_flatness = 0.1;  // smallest / middle eigenvalue of a plane, at most
