@@ -105,9 +105,18 @@ def add_platform_option(parser):
 
 
 def scenario_platform(scenario):
-    """`vehicle` when the scenario's trajectory is driven by a vehicle, else None."""
-    match = re.search(r"^\s+motion:\s*(\w+)", scenario_file(scenario).read_text(), re.M)
-    return "vehicle" if match and match.group(1) == "vehicle" else None
+    """`vehicle` when the scenario's trajectory is driven by a vehicle (`trajectory.motion`),
+    else None."""
+    text = scenario_file(scenario).read_text()
+    if yaml is not None:
+        tree = yaml.safe_load(text) or {}
+        trajectory = tree.get("trajectory") if isinstance(tree, dict) else None
+        motion = trajectory.get("motion") if isinstance(trajectory, dict) else None
+    else:  # the key's first occurrence in the trajectory section
+        section = re.search(r"^trajectory:\n((?:[ \t]+.*\n?)*)", text, re.M)
+        match = section and re.search(r"^\s+motion:\s*(\w+)", section.group(1), re.M)
+        motion = match.group(1) if match else None
+    return "vehicle" if motion == "vehicle" else None
 
 
 def platform_of(args, scenario):
