@@ -50,3 +50,7 @@ map:
   sigma_gate: 3.0
   confirm_scans: 10     # a leaf fed by fewer scans is unconfirmed ...
   forget_after: 100     # ... and dropped after this many scans without a point
+dynamic:
+  # The default 0.2 returns more of a vehicle's flanks but, with a truck filling the view ahead,
+  # also excludes the road it uncovers: tunnel_traffic 11.0 % false exclusions against 8.7 %.
+  consensus_share: 0.25

@@ -49,3 +49,5 @@ map:
   sigma_gate: 3.0
   confirm_scans: 10     # a leaf fed by fewer scans is unconfirmed ...
   forget_after: 100     # ... and dropped after this many scans without a point
+dynamic:
+  consensus_share: 0.2   # in-scan consensus; the Avia keeps 0.25 (config/sensors/README.md)

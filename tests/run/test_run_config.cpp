@@ -60,7 +60,8 @@ std::set<std::string> allKeys() {
           "map.max_voxels",
           "map.sigma_gate",
           "map.confirm_scans",
-          "map.forget_after"};
+          "map.forget_after",
+          "dynamic.consensus_share"};
 }
 
 std::set<std::string> keyPaths(const YAML::Node& node, const std::string& prefix = "") {

@@ -45,7 +45,10 @@ struct StabilityConfig {
   // current scan hold at least consensus_min_points points, a share >= consensus_share of them
   // unstable, is unstable too (motion along a surface is invisible to its normal).
   double consensus_cell = 1.0;
-  double consensus_share = 0.25;
+  // 0.2 (was 0.25): registration-level recall +0.6 to +2.2 points on the street walk, the crowd
+  // and vehicle_street OS1-128 (which reaches 90.8 %) for +0.4 to +0.8 points of false
+  // exclusions; the Avia's config keeps 0.25 (the tunnel's road: 11.0 against 8.7 %).
+  double consensus_share = 0.2;
   int consensus_min_points = 4;
   // Cells: a point unstable over the window is judged again over its last `recent_seconds`
   // only (0: never), and stable if that says so: a surface that has held still lately is
