@@ -104,18 +104,17 @@ def add_platform_option(parser):
                              "vehicle`, none = the sensor config as it is (default: %(default)s)")
 
 
+def load_yaml(path):
+    if yaml is None:
+        raise SystemExit(f"reading {path} needs python3-yaml (tools/setup.sh installs it); "
+                         "or --platform none")
+    return yaml.safe_load(Path(path).read_text()) or {}
+
+
 def scenario_platform(scenario):
-    """`vehicle` when the scenario's trajectory is driven by a vehicle (`trajectory.motion`),
-    else None."""
-    text = scenario_file(scenario).read_text()
-    if yaml is not None:
-        tree = yaml.safe_load(text) or {}
-        trajectory = tree.get("trajectory") if isinstance(tree, dict) else None
-        motion = trajectory.get("motion") if isinstance(trajectory, dict) else None
-    else:  # the key's first occurrence in the trajectory section
-        section = re.search(r"^trajectory:\n((?:[ \t]+.*\n?)*)", text, re.M)
-        match = section and re.search(r"^\s+motion:\s*(\w+)", section.group(1), re.M)
-        motion = match.group(1) if match else None
+    """`vehicle` when the scenario's trajectory is driven by a vehicle, else None."""
+    trajectory = load_yaml(scenario_file(scenario)).get("trajectory")
+    motion = trajectory.get("motion") if isinstance(trajectory, dict) else None
     return "vehicle" if motion == "vehicle" else None
 
 
@@ -136,31 +135,23 @@ def merge_into(tree, extra):
 
 
 def config_tree(args, scenario, sensor):
-    """(the sensor config merged with the pair's platform settings, a description), or
-    (None, None) when there is no platform to merge."""
+    """The sensor config as a dict, with the pair's platform settings merged over it, and a
+    description of where it came from."""
+    tree, what = load_yaml(sensor_config(sensor)), str(sensor_config(sensor))
     platform = platform_of(args, scenario)
-    if platform is None:
-        return None, None
-    if yaml is None:
-        raise SystemExit("a platform merge needs python3-yaml (tools/setup.sh installs it); "
-                         "or --platform none")
-    fragment = REPO / "config" / "platforms" / f"{platform}.yaml"
-    tree = yaml.safe_load(sensor_config(sensor).read_text()) or {}
-    merge_into(tree, yaml.safe_load(fragment.read_text()) or {})
-    return tree, f"{sensor_config(sensor)} with {fragment}"
+    if platform is not None:
+        fragment = REPO / "config" / "platforms" / f"{platform}.yaml"
+        merge_into(tree, load_yaml(fragment))
+        what += f" with {fragment}"
+    return tree, what
 
 
 def run_config(args, scenario, sensor, pair_dir, extra=None, name="config-run.yaml"):
-    """The config stlio-run gets: the sensor config, merged with the platform settings and with
-    `extra` (a dict) when there are any, then written to pair_dir/name."""
-    tree, what = config_tree(args, scenario, sensor)
-    if tree is None and not extra:
+    """The config stlio-run gets: the sensor config itself when there is nothing to merge, else
+    a copy in pair_dir/name with the platform settings and `extra` (a dict) merged over it."""
+    if platform_of(args, scenario) is None and not extra:
         return sensor_config(sensor)
-    if tree is None:
-        if yaml is None:
-            raise SystemExit("merging a config needs python3-yaml (tools/setup.sh installs it)")
-        tree, what = yaml.safe_load(sensor_config(sensor).read_text()) or {}, \
-            str(sensor_config(sensor))
+    tree, what = config_tree(args, scenario, sensor)
     if extra:
         merge_into(tree, extra)
         what += f" and {json.dumps(extra)}"

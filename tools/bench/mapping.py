@@ -47,9 +47,6 @@ def parse_args(argv):
         for path in (ab.scenario_file(scenario), ab.sensor_config(sensor)):
             if not path.is_file():
                 p.error(f"--pairs {text}: no {path.relative_to(ab.REPO)}")
-        if "\nconsistency:" in "\n" + ab.sensor_config(sensor).read_text():
-            p.error(f"--pairs {text}: the config has a consistency: section; the noscc variant "
-                    "appends its own")
         pairs.append((scenario, sensor))
     args.pairs = pairs
     args.programs = ab.find_programs(p, args.build)
