@@ -14,6 +14,9 @@ void mapScan(StaticMapping& mapping, const Scan& scan, const Eigen::Isometry3d& 
     result.labels[scan.points[i].index] = mapped.labels[i];
   result.map_delta = std::move(mapped.delta);
   result.mapping = mapped.counts;
+  result.times.labels = mapped.times.labels;
+  result.times.scc_map = mapped.times.scc_map;
+  result.times.static_map = mapped.times.static_map;
   result.times.mapping = msSince(t0);
 }
 

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include "stage_clock.hpp"
 #include "stlio/core/label_upsampling.hpp"
 #include "stlio/core/point_label.hpp"
 
@@ -17,6 +18,7 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
                                            const std::vector<Eigen::Vector3d>& body,
                                            const Downsampled& ds, double voxel,
                                            const std::vector<Stability>* stability) {
+  const auto start = Clock::now();
   StaticMappingOutput out;
   std::vector<Eigen::Vector3d> world(body.size());
   for (size_t i = 0; i < body.size(); ++i) world[i] = world_T_body * body[i];
@@ -53,9 +55,19 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
     if (out.labels[i] == kStatic) static_points.push_back(world[i]);
     if (out.labels[i] == kDynamic) dynamic_points.push_back(world[i]);
   }
+  out.times.labels = msSince(start);
   // Independent of each other, and each a stream of hash lookups: one per core.
-  tbb::parallel_invoke([&] { short_term_.update(time, world_T_body.translation(), static_points); },
-                       [&] { out.delta = map_.update(static_points, dynamic_points); });
+  tbb::parallel_invoke(
+      [&] {
+        const auto t = Clock::now();
+        short_term_.update(time, world_T_body.translation(), static_points);
+        out.times.scc_map = msSince(t);
+      },
+      [&] {
+        const auto t = Clock::now();
+        out.delta = map_.update(static_points, dynamic_points);
+        out.times.static_map = msSince(t);
+      });
   out.counts.map_points = map_.size();
   out.counts.scc_static_voxels = short_term_.staticVoxelCount();
   return out;

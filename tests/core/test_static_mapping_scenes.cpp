@@ -166,6 +166,10 @@ TEST_CASE(
     const Processed p = processScan(mapping, s, roomFrame(rng), kAllStable);
     CHECK(p.anywhere(kDynamic) == 0);
     CHECK(p.anywhere(kStatic) == static_cast<int>(p.out.labels.size()));
+    // Its parts' times are measured (wall clock: only that each took some time).
+    CHECK(p.out.times.labels > 0);
+    CHECK(p.out.times.scc_map > 0);
+    CHECK(p.out.times.static_map > 0);
   }
   // The transform is applied: M_scc is in the world frame.
   CHECK(mapping.shortTerm().isStatic(Vector3d(4.05, 3.05, 0.0)));

@@ -39,6 +39,9 @@ void StageSamples::add(const StageTimes& t) {
   registration.push_back(t.registration);
   map_update.push_back(t.map_update);
   mapping.push_back(t.mapping);
+  labels.push_back(t.labels);
+  scc_map.push_back(t.scc_map);
+  static_map.push_back(t.static_map);
   total.push_back(t.total);
 }
 
@@ -109,7 +112,10 @@ std::string summaryJson(const RunSummary& s) {
                            {"stability", statsJson(s.stages.stability)},
                            {"registration", statsJson(s.stages.registration)},
                            {"map_update", statsJson(s.stages.map_update)},
-                           {"mapping", statsJson(s.stages.mapping)}};
+                           {"mapping", statsJson(s.stages.mapping)},
+                           {"labels", statsJson(s.stages.labels)},
+                           {"scc_map", statsJson(s.stages.scc_map)},
+                           {"static_map", statsJson(s.stages.static_map)}};
   j["timing"] = timing;
   j["warnings"] = s.warnings;
   j["config"] = configJson(s.config);

@@ -23,16 +23,24 @@ struct StaticMappingConfig {
 
 struct StaticMappingCounts {
   int clusters = 0, dynamic = 0, false_positive = 0, too_small = 0, outliers = 0;
-  int noise_points = 0;  // isolated unstable raw points
-  int grown_points = 0;  // UNRELIABLE raw points taken into confirmed objects
+  int noise_points = 0;      // isolated unstable raw points
+  int grown_points = 0;      // UNRELIABLE raw points taken into confirmed objects
   int long_term_points = 0;  // unstable downsampled points on long-held M_v planes: STATIC
   size_t map_points = 0, scc_static_voxels = 0;
+};
+
+// Wall-clock ms of process()'s parts: the labels (points to the world, label upsampling, the
+// spatial consistency check, the points for the maps), then M_scc's update and the static map's,
+// which run concurrently.
+struct StaticMappingTimes {
+  double labels = 0, scc_map = 0, static_map = 0;
 };
 
 struct StaticMappingOutput {
   std::vector<uint8_t> labels;  // per point of the input cloud: STATIC/DYNAMIC/UNRELIABLE/FILTERED
   MapDelta delta;
   StaticMappingCounts counts;
+  StaticMappingTimes times;
 };
 
 class StaticMapping {

@@ -15,7 +15,7 @@ namespace stlio::run {
 
 struct StageSamples {  // per processed scan, ms
   std::vector<double> propagate, undistort, downsample, stability, registration, map_update,
-      mapping, total;
+      mapping, labels, scc_map, static_map, total;
   void add(const StageTimes& t);
 };
 

@@ -13,7 +13,8 @@ namespace stlio::run {
 // The columns, in order (also the header line).
 inline constexpr const char* kTimingColumns =
     "stamp,propagate_ms,undistort_ms,downsample_ms,stability_ms,registration_ms,map_update_ms,"
-    "mapping_ms,total_ms,points,downsampled,matched,iterations,degeneracy_rotation,"
+    "mapping_ms,labels_ms,scc_map_ms,static_map_ms,total_ms,points,downsampled,matched,"
+    "iterations,degeneracy_rotation,"
     "degeneracy_position,condition_rotation,condition_position,stable,unstable,unreliable,"
     "searches,fits,clusters,dynamic_clusters,false_positive_clusters,small_clusters,"
     "outlier_clusters,isolated_points,grown_points,long_term_points,map_points,state";
