@@ -28,9 +28,9 @@ void TimingCsv::add(const ScanResult& r, uint32_t input_points) {
   const StaticMappingCounts& m = r.mapping;
   char line[768];
   std::snprintf(line, sizeof line,
-                "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%d,%d,%d,%.6g,%.6g,%."
-                "6g,%.6g,%d,%d,%d,%d,%d,"
-                "%d,%d,%d,%d,%d,%d,%d,%d,%zu,%s\n",
+                "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"  // stamp, propagate .. map_update
+                "%.4f,%.4f,%.4f,%.4f,%.4f,"          // mapping, its parts, total
+                "%u,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%zu,%s\n",
                 formatStamp(r.header_stamp_ns).c_str(), t.propagate, t.undistort, t.downsample,
                 t.stability, t.registration, t.map_update, t.mapping, t.labels, t.scc_map,
                 t.static_map, t.total, input_points, r.downsampled_points, r.matched_points,
