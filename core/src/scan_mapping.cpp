@@ -14,9 +14,7 @@ void mapScan(StaticMapping& mapping, const Scan& scan, const Eigen::Isometry3d& 
     result.labels[scan.points[i].index] = mapped.labels[i];
   result.map_delta = std::move(mapped.delta);
   result.mapping = mapped.counts;
-  result.times.labels = mapped.times.labels;
-  result.times.scc_map = mapped.times.scc_map;
-  result.times.static_map = mapped.times.static_map;
+  result.times.mapping_parts = mapped.times;
   result.times.mapping = msSince(t0);
 }
 

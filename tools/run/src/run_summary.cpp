@@ -39,9 +39,9 @@ void StageSamples::add(const StageTimes& t) {
   registration.push_back(t.registration);
   map_update.push_back(t.map_update);
   mapping.push_back(t.mapping);
-  labels.push_back(t.labels);
-  scc_map.push_back(t.scc_map);
-  static_map.push_back(t.static_map);
+  labels.push_back(t.mapping_parts.labels);
+  scc_map.push_back(t.mapping_parts.scc_map);
+  static_map.push_back(t.mapping_parts.static_map);
   total.push_back(t.total);
 }
 

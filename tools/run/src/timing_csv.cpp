@@ -32,13 +32,14 @@ void TimingCsv::add(const ScanResult& r, uint32_t input_points) {
                 "%.4f,%.4f,%.4f,%.4f,%.4f,"          // mapping, its parts, total
                 "%u,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%zu,%s\n",
                 formatStamp(r.header_stamp_ns).c_str(), t.propagate, t.undistort, t.downsample,
-                t.stability, t.registration, t.map_update, t.mapping, t.labels, t.scc_map,
-                t.static_map, t.total, input_points, r.downsampled_points, r.matched_points,
-                r.iterations, r.degeneracy_rotation, r.degeneracy_position, r.condition_rotation,
-                r.condition_position, r.stability.stable, r.stability.unstable,
-                r.stability.unreliable, r.stability.searches, r.stability.fits, m.clusters,
-                m.dynamic, m.false_positive, m.too_small, m.outliers, m.noise_points,
-                m.grown_points, m.long_term_points, m.map_points, toString(r.state));
+                t.stability, t.registration, t.map_update, t.mapping, t.mapping_parts.labels,
+                t.mapping_parts.scc_map, t.mapping_parts.static_map, t.total, input_points,
+                r.downsampled_points, r.matched_points, r.iterations, r.degeneracy_rotation,
+                r.degeneracy_position, r.condition_rotation, r.condition_position,
+                r.stability.stable, r.stability.unstable, r.stability.unreliable,
+                r.stability.searches, r.stability.fits, m.clusters, m.dynamic, m.false_positive,
+                m.too_small, m.outliers, m.noise_points, m.grown_points, m.long_term_points,
+                m.map_points, toString(r.state));
   out_ << line;
 }
 

@@ -61,9 +61,7 @@ struct StageTimes {  // wall-clock ms per stage of one scan
   double registration = 0;  // IEKF without the classification
   double map_update = 0;    // M_v and M_t
   double mapping = 0;       // labels to raw points, spatial consistency check, M_scc, static map
-  // Parts of mapping (StaticMappingTimes): the labels (the upsampling, the check), then M_scc's
-  // update and the static map's, which run concurrently (so they overlap in mapping).
-  double labels = 0, scc_map = 0, static_map = 0;
+  StaticMappingTimes mapping_parts;  // parts of mapping, as StaticMapping measured them
   // The whole scan, measured: map_update and mapping run concurrently, so this is less than
   // the sum of the stages.
   double total = 0;
