@@ -24,4 +24,6 @@ status_period: 1.0
 snapshot_period: 30.0           # s between map snapshots while a snapshot reader is matched (and one for each that joins);
                                 # the map's copy for them is dropped this long after the last one left
 delta_history: 200
+# memory_release_period: 60     # s of scan time between hand-backs of free memory to the kernel
+                                # (default: the allocator's; daemon/README.md)
 state_dir: ""                   # empty: no state files (the systemd unit passes --state-dir)

@@ -77,6 +77,8 @@ DaemonConfig parseDaemonConfig(const std::string& yaml_text, const std::string& 
   c.status_period = m.positive("status_period", c.status_period);
   c.snapshot_period = m.positive("snapshot_period", c.snapshot_period);
   c.delta_history = m.integer("delta_history", c.delta_history, 1, 100000);
+  if (m.has("memory_release_period"))
+    c.memory_release_period = m.nonNegative("memory_release_period", 0.0);
   c.state_dir = m.text("state_dir", c.state_dir);
   try {
     m.finish();

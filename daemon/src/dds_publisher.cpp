@@ -1,6 +1,7 @@
 #include "stlio/daemon/dds_publisher.hpp"
 
 #include "map_snapshots.hpp"
+#include "process_memory.hpp"
 #include "stlio/dds/dds_error.hpp"
 #include "stlio/dds/scan_facts.hpp"
 #include "stlio/io/tum.hpp"
@@ -24,7 +25,9 @@ DdsPublisher::DdsPublisher(const dds::Participant& participant, const DaemonConf
       deltas_(participant, config.dds.topics.map_delta, dds::latchedQos(config.delta_history)),
       snapshots_(participant, config.dds.topics.map_snapshot, dds::latchedQos(1)),
       status_(participant, config.dds.topics.status, dds::reliableQos(5)),
-      map_(std::make_unique<MapSnapshots>(snapshots_, config.snapshot_period)) {
+      map_(std::make_unique<MapSnapshots>(
+          snapshots_, config.snapshot_period,
+          config.memory_release_period.value_or(trimPeriodSeconds()))) {
   if (config.state_dir.empty()) return;
   state_ = std::make_unique<run::OutputFolder>(config.state_dir);
   trajectory_ = std::make_unique<io::TumWriter>(state_->partPath("trajectory.tum"));

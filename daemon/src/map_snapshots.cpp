@@ -12,8 +12,12 @@ namespace {
 constexpr int kSnapshotNice = 10;
 }  // namespace
 
-MapSnapshots::MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period)
-    : writer_(writer), period_(period), thread_([this] { loop(); }) {}
+MapSnapshots::MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period,
+                           double release_period)
+    : writer_(writer),
+      period_(period),
+      release_period_(release_period),
+      thread_([this] { loop(); }) {}
 
 MapSnapshots::~MapSnapshots() { stop(); }
 
@@ -126,11 +130,10 @@ void MapSnapshots::serve(double pose_time) {
     }
     trim = true;
   }
-  const double trim_period = trimPeriodSeconds();
-  if (!trim && (!(trim_period > 0) || pose_time - last_trim_time_ < trim_period)) return;
+  if (!trim && (!(release_period_ > 0) || pose_time - last_trim_time_ < release_period_)) return;
   // A snapshot and its serialised sample (each the size of the map) or the dropped copy are
   // gone, and the allocator keeps what the per-scan buffers freed: hand the free pages back, on
-  // this low-priority thread, after each snapshot or drop and at least every trimPeriodSeconds().
+  // this low-priority thread, after each snapshot or drop and at least every release_period_.
   last_trim_time_ = pose_time;
   releaseFreeMemory();
 }

@@ -31,8 +31,10 @@ namespace stlio::daemon {
 class MapSnapshots {
  public:
   // Publishes snapshots on `writer`: on a new match, and every `period` s of scan time (the
-  // deltas' pose times) while a reader is matched.
-  MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period);
+  // deltas' pose times) while a reader is matched. The allocator's free pages go back to the
+  // kernel after each snapshot or drop and every `release_period` s of scan time (0: never
+  // otherwise).
+  MapSnapshots(dds::Writer<dds::MapSnapshotMessage>& writer, double period, double release_period);
   ~MapSnapshots();  // stop()
   MapSnapshots(const MapSnapshots&) = delete;
   MapSnapshots& operator=(const MapSnapshots&) = delete;
@@ -66,7 +68,7 @@ class MapSnapshots {
   void serve(double pose_time);
 
   dds::Writer<dds::MapSnapshotMessage>& writer_;
-  double period_;
+  double period_, release_period_;
   moodycamel::BlockingReaderWriterQueue<Item> queue_{256};
   std::atomic<bool> stopping_{false};
   // Map thread only until stop(). `held`: replica_ follows the deltas; `requested`: a copy is

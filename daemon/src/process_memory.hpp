@@ -19,12 +19,12 @@ uint64_t heapInUseBytes();
 void releaseFreeMemory();
 
 // Seconds of scan time between calls of releaseFreeMemory() that keep the resident set down
-// (0: none help). glibc, 5 s: a large transient buffer, once freed, stays in the arena of the
-// thread that made it, and the resident set drifts up with the largest buffers seen. jemalloc,
-// 60 s: it keeps freed pages for reuse (its decay is off, run/malloc_tuning.hpp), so the resident
-// set holds the high-water mark of every size class, which creeps up over a run (37 -> 43 MB over
-// the heap in the 30-min soak); a purge a minute gives it back, and costs the next scan a fault
-// of its buffers' pages once a minute instead of every scan.
+// (0: none help): stliod's default `memory_release_period`. glibc, 5 s: a large transient buffer,
+// once freed, stays in the arena of the thread that made it, and the resident set drifts up with
+// the largest buffers seen. jemalloc, 60 s: it keeps freed pages for reuse (its decay is off,
+// run/malloc_tuning.hpp), so the resident set holds the high-water mark of every size class, which
+// creeps up over a run (37 -> 43 MB over the heap in the 30-min soak); a purge a minute gives it
+// back, and costs the next scan a fault of its buffers' pages once a minute instead of every scan.
 double trimPeriodSeconds();
 
 }  // namespace stlio::daemon

@@ -48,6 +48,19 @@ TEST_CASE("a minimal daemon config needs only the sensor") {
   CHECK(c.queues.imu == 8192);
   CHECK(c.delta_history == 200);
   CHECK(c.sensor.lio.downsample_voxel > 0);
+  CHECK_FALSE(c.memory_release_period.has_value());  // the allocator's own period
+}
+
+TEST_CASE("the memory release period is read, 0 allowed, negative refused") {
+  using Catch::Contains;
+  const auto load = [](const std::string& name, const std::string& value) {
+    return daemon::loadDaemonConfig(
+        writeConfig(name, "sensor: " + sensor() + "\nmemory_release_period: " + value + "\n"));
+  };
+  CHECK(load("release10.yaml", "10").memory_release_period == 10.0);
+  CHECK(load("release0.yaml", "0").memory_release_period == 0.0);
+  CHECK_THROWS_WITH(load("release-1.yaml", "-1"), Contains("memory_release_period"));
+  CHECK_THROWS_WITH(load("releasex.yaml", "soon"), Contains("memory_release_period"));
 }
 
 TEST_CASE("daemon config errors name the key") {

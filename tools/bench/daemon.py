@@ -37,6 +37,8 @@ def parse_args(argv):
                    help="s after the first pose before the steady latency counts: the scans "
                         "of the IMU initialisation window wait for it by design "
                         "(default: %(default)s)")
+    p.add_argument("--memory-release-period", type=float, default=None,
+                   help="stliod's memory_release_period, s of scan time (default: stliod's own)")
     args = p.parse_args(argv)
     build = Path(args.build) if Path(args.build).is_absolute() else REPO / args.build
     args.programs = {"sim": build / "tools/sim/stlio-sim", "eval": build / "tools/eval/stlio-eval",
@@ -57,7 +59,9 @@ def run_rate(args, scenario, sensor, pair_dir, rate):
     config = run_dir / "stliod.yaml"
     config.write_text(f"sensor: {ab.sensor_config(sensor)}\n"
                       f"dds:\n  domain: {args.domain}\n  input_reliability: reliable\n"
-                      "  input_depth: 1000\n")
+                      "  input_depth: 1000\n" +
+                      (f"memory_release_period: {args.memory_release_period!r}\n"
+                       if args.memory_release_period is not None else ""))
     daemon = subprocess.Popen([str(args.programs["daemon"]), "--config", str(config),
                                "--state-dir", str(run_dir / "state")],
                               stdout=open(logs / "stliod.log", "w"), stderr=subprocess.STDOUT)

@@ -44,6 +44,8 @@ def parse_args(argv):
     p.add_argument("--domain", type=int, default=78, help="DDS domain (default: %(default)s)")
     p.add_argument("--snapshot-period", type=float, default=None,
                    help="stliod's snapshot_period, s (default: stliod's own)")
+    p.add_argument("--memory-release-period", type=float, default=None,
+                   help="stliod's memory_release_period, s of scan time (default: stliod's own)")
     args = p.parse_args(argv)
     if not 0 <= args.warmup < 1:
         p.error("--warmup must be in [0, 1)")
@@ -158,7 +160,9 @@ def main(argv):
                       f"dds:\n  domain: {args.domain}\n  input_reliability: reliable\n"
                       "  input_depth: 1000\n" +
                       (f"snapshot_period: {args.snapshot_period!r}\n"
-                       if args.snapshot_period is not None else ""))
+                       if args.snapshot_period is not None else "") +
+                      (f"memory_release_period: {args.memory_release_period!r}\n"
+                       if args.memory_release_period is not None else ""))
     daemon_log = logs / "stliod.log"
     notify = NotifyListener((out / "notify.sock").resolve())  # sd_notify needs an absolute path
     daemon = subprocess.Popen([str(args.programs["daemon"]), "--config", str(config),

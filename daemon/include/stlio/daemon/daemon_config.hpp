@@ -4,6 +4,7 @@
 // state folder. Parsed strictly: unknown keys and bad values are errors naming the key path.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "stlio/dds/points_endpoints.hpp"
@@ -45,7 +46,10 @@ struct DaemonConfig {
   double status_period = 1.0;     // s between status messages
   double snapshot_period = 30.0;  // s between static-map snapshots while a reader listens
   int delta_history = 200;        // map deltas kept for late joiners (TRANSIENT_LOCAL)
-  std::string state_dir;          // where SIGTERM writes static_map.pcd and trajectory.tum
+  // s of scan time between hand-backs of the allocator's free pages to the kernel; 0: only after
+  // a snapshot or the copy's drop. Unset: the allocator's own (process_memory.hpp).
+  std::optional<double> memory_release_period;
+  std::string state_dir;  // where SIGTERM writes static_map.pcd and trajectory.tum
 };
 
 // `origin` names the text in messages and resolves a relative sensor path; `load_sensor` reads
