@@ -1,7 +1,7 @@
 // stlio-kiss: KISS-ICP (a LiDAR-only odometry, built from a checkout the user names:
-// tools/bench/README.md) on the point clouds of a ROS 1 bag, decoded as stlio-run decodes them,
-// timed per scan. The comparison issue 9 asks for: the same scans, the same machine, the same
-// allocator and instruction set.
+// tools/bench/README.md) on the point clouds (PointCloud2 or Livox CustomMsg) of a ROS 1 bag,
+// decoded as stlio-run decodes them, timed per scan. The comparison issue 9 asks for: the same
+// scans, the same machine, the same allocator and instruction set.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -9,6 +9,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <kiss_icp/pipeline/KissICP.hpp>
 #include <string>
 #include <vector>
@@ -35,10 +36,6 @@ int run(const std::string& bag_path, const std::string& config_path, const std::
   const stlio::io::BagReader bag(bag_path);
   const stlio::run::SelectedTopics topics =
       stlio::run::selectTopics(bag.topics(), "", config.input.points_topic, false);
-  if (topics.points_kind != stlio::run::CloudKind::kPointCloud2)
-    throw std::runtime_error("stlio-kiss reads sensor_msgs/PointCloud2 only, the bag's " +
-                             topics.points + " is " + topics.points_datatype);
-
   kiss_icp::pipeline::KISSConfig kiss;
   kiss.min_range = config.lio.min_range;  // the points stlio-run keeps
   kiss.max_range = config.lio.max_range;
@@ -56,9 +53,7 @@ int run(const std::string& bag_path, const std::string& config_path, const std::
   std::vector<double> ms;
   std::vector<Eigen::Vector3d> frame;
   std::vector<double> stamps;
-  stlio::io::BagHandlers handlers;
-  handlers.cloud = [&](const std::string&, int64_t, const stlio::io::PointCloud2Message& m) {
-    const stlio::Scan scan = stlio::io::decodePointCloud2(m, config.input.decode, nullptr);
+  const auto registerScan = [&](const stlio::Scan& scan) {
     frame.clear();
     stamps.clear();
     for (const stlio::ScanPoint& p : scan.points) {
@@ -79,6 +74,13 @@ int run(const std::string& bag_path, const std::string& config_path, const std::
     std::snprintf(line, sizeof line, "%.6f,%.4f,%zu\n", scan.end_time, ms.back(), frame.size());
     timing << line;
   };
+  stlio::io::BagHandlers handlers;
+  handlers.cloud = [&](const std::string&, int64_t, const stlio::io::PointCloud2Message& m) {
+    registerScan(stlio::io::decodePointCloud2(m, config.input.decode, nullptr));
+  };
+  handlers.livox = [&](const std::string&, int64_t, const stlio::io::LivoxCustomMessage& m) {
+    registerScan(stlio::io::decodeLivoxCustom(m, nullptr));
+  };
   bag.read({topics.points}, handlers);
   trajectory.close();
   if (!timing) throw std::runtime_error("cannot write " + out_dir + "/timing.csv");
@@ -96,7 +98,9 @@ int main(int argc, char** argv) {
       "stlio-kiss: KISS-ICP on a bag's point clouds, timed per scan (tools/bench/README.md)"};
   std::string bag, config, out;
   double voxel = 0;
-  app.add_option("BAG", bag, "input ROS 1 bag with a sensor_msgs/PointCloud2 topic")->required();
+  app.add_option("BAG", bag,
+                 "input ROS 1 bag with a sensor_msgs/PointCloud2 or Livox CustomMsg topic")
+      ->required();
   app.add_option("--config", config,
                  "sensor config YAML (config/sensors/*.yaml): decoding, range limits, the "
                  "LiDAR's extrinsic")
