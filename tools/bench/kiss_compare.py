@@ -40,6 +40,9 @@ def parse_args(argv):
     for pair in args.pairs:
         if len(pair) != 2 or not all(pair):
             p.error(f"--pairs: '{':'.join(pair)}' is not SCENARIO:SENSOR")
+        for path in (ab.scenario_file(pair[0]), ab.sensor_config(pair[1])):
+            if not path.is_file():
+                p.error(f"--pairs {':'.join(pair)}: no {path}")
     return args
 
 
