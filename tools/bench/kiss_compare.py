@@ -46,8 +46,9 @@ def parse_args(argv):
     return args
 
 
-def median_ms(timing_csv, column):
-    """Median of a timing.csv column over the rows (stlio-run: the scans with a state)."""
+def total_ms(timing_csv):
+    """Median and p95 of timing.csv's total_ms, and the rows counted (stlio-run's: the scans
+    processed; stlio-kiss's: every scan)."""
     values = []
     with open(timing_csv) as f:
         header = f.readline().strip().split(",")
@@ -55,7 +56,7 @@ def median_ms(timing_csv, column):
             cells = dict(zip(header, line.strip().split(",")))
             if "state" in cells and cells["state"] not in ("tracking", "degraded"):
                 continue
-            values.append(float(cells[column]))
+            values.append(float(cells["total_ms"]))
     ordered = sorted(values)
     p95 = ordered[min(len(ordered) - 1, int(0.95 * len(ordered)))] if ordered else None
     return (statistics.median(values) if values else None), p95, len(values)
@@ -79,7 +80,6 @@ def compare_pair(args, scenario, sensor):
     commands = {
         "stlio": lambda d: [args.programs["run"], bag, "--config", config, "--out", d, "--quiet"],
         "kiss": lambda d: [Path(args.kiss).resolve(), bag, "--config", config, "--out", d]}
-    column = {"stlio": "total_ms", "kiss": "total_ms"}
     result = {"pair": f"{scenario}:{sensor}", "status": "ok",
               **{name: {"medians": [], "p95": [], "scans": 0} for name in commands}}
     for repeat in range(args.repeats):
@@ -93,7 +93,7 @@ def compare_pair(args, scenario, sensor):
             if code != 0:
                 result["status"] = f"{name} exit {code}"
                 return result
-            median, p95, scans = median_ms(run_dir / "timing.csv", column[name])
+            median, p95, scans = total_ms(run_dir / "timing.csv")
             result[name]["medians"].append(median)
             result[name]["p95"].append(p95)
             result[name]["scans"] = scans

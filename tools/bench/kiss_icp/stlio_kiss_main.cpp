@@ -9,8 +9,8 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
 #include <kiss_icp/pipeline/KissICP.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
