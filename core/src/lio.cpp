@@ -314,7 +314,7 @@ struct Lio::Impl {
         },
         [&] {
           mapScan(mapping, scan, pose, body, ds, config.downsample_voxel, mapping_stability,
-                  result);
+                  downsampler, result);
         });
     result.times.mapping += long_term_ms;
     result.mapping.long_term_points = long_term_points;

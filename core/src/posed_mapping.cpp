@@ -121,7 +121,7 @@ struct PosedMapping::Impl {
         },
         [&] {
           mapScan(mapping, scan, *end_pose, body, ds, config.downsample_voxel, mapping_stability,
-                  result);
+                  downsampler, result);
         });
     result.times.mapping += long_term_ms;
     result.mapping.long_term_points = long_term_points;

@@ -4,6 +4,7 @@
 #include <tsl/robin_set.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "stlio/core/point_label.hpp"
@@ -49,13 +50,36 @@ void growObjects(const std::vector<Eigen::Vector3d>& ds_world,
   const auto clusterOf = [&](size_t k) {
     return slot[k] < 0 ? -1 : clustering.cluster[static_cast<size_t>(slot[k])];
   };
+  // Per confirmed object, the box of its points grown by grow_distance: a candidate outside
+  // every box has no object point within reach, and most candidates (every point without
+  // history) are far from all objects, so they skip the 27 cell lookups.
+  struct Reach {
+    Eigen::Vector3d min, max;
+  };
+  std::vector<Reach> reach(
+      out.clusters.size(),
+      Reach{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+            Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())});
   for (size_t k = 0; k < ds_world.size(); ++k) {
     const int32_t c = clusterOf(k);
     if (c < 0 || out.clusters[static_cast<size_t>(c)].verdict != ClusterVerdict::kDynamic) continue;
-    if (const std::optional<VoxelKey> key = voxelKeyOf(ds_world[k], inverse))
+    if (const std::optional<VoxelKey> key = voxelKeyOf(ds_world[k], inverse)) {
       dynamic_cells[*key].push_back(static_cast<uint32_t>(k));
+      Reach& r = reach[static_cast<size_t>(c)];
+      r.min = r.min.cwiseMin(ds_world[k]);
+      r.max = r.max.cwiseMax(ds_world[k]);
+    }
   }
   if (dynamic_cells.empty()) return;
+  std::vector<Reach> boxes;
+  const double pad = 1.000001 * config.grow_distance;  // a little over: rounding never excludes
+  for (const Reach& r : reach)
+    if (r.min.x() <= r.max.x()) boxes.push_back(Reach{r.min.array() - pad, r.max.array() + pad});
+  const auto inReach = [&](const Eigen::Vector3d& p) {
+    for (const Reach& r : boxes)
+      if ((p.array() >= r.min.array()).all() && (p.array() <= r.max.array()).all()) return true;
+    return false;
+  };
   std::vector<uint8_t> grown(ds_world.size(), 0);
   for (size_t k = 0; k < ds_world.size(); ++k) {
     // Candidates: no history, isolated unstable points and too-small clusters; not outliers.
@@ -64,7 +88,7 @@ void growObjects(const std::vector<Eigen::Vector3d>& ds_world,
         ds_stability[k] == Stability::kUnreliable ||
         (ds_stability[k] == Stability::kUnstable &&
          (c < 0 || out.clusters[static_cast<size_t>(c)].verdict == ClusterVerdict::kTooSmall));
-    if (!candidate) continue;
+    if (!candidate || !inReach(ds_world[k])) continue;
     const std::optional<VoxelKey> key = voxelKeyOf(ds_world[k], inverse);
     if (!key) continue;
     bool near = false;

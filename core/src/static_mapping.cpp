@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include <stdexcept>
+
 #include "stage_clock.hpp"
 #include "stlio/core/label_upsampling.hpp"
 #include "stlio/core/point_label.hpp"
@@ -17,7 +19,10 @@ StaticMapping& StaticMapping::operator=(StaticMapping&&) noexcept = default;
 StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d& world_T_body,
                                            const std::vector<Eigen::Vector3d>& body,
                                            const Downsampled& ds, double voxel,
-                                           const std::vector<Stability>* stability) {
+                                           const std::vector<Stability>* stability,
+                                           const VoxelDownsampler* made_ds) {
+  if (made_ds && made_ds->lastVoxel() != voxel)
+    throw std::invalid_argument("StaticMapping::process: the downsampler ran at another voxel");
   const auto start = Clock::now();
   StaticMappingOutput out;
   std::vector<Eigen::Vector3d> world(body.size());
@@ -25,8 +30,10 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
   if (stability) {
     std::vector<uint8_t> classes(stability->size());
     for (size_t k = 0; k < classes.size(); ++k) classes[k] = static_cast<uint8_t>((*stability)[k]);
-    const std::vector<int32_t> source = nearestRepresentatives(
-        body, ds, voxel, classes, static_cast<uint8_t>(Stability::kUnstable));
+    const auto unstable = static_cast<uint8_t>(Stability::kUnstable);
+    const std::vector<int32_t> source =
+        made_ds ? nearestRepresentatives(body, ds, *made_ds, classes, unstable)
+                : nearestRepresentatives(body, ds, voxel, classes, unstable);
     std::vector<Eigen::Vector3d> ds_world(ds.kept.size());
     for (size_t k = 0; k < ds.kept.size(); ++k) ds_world[k] = world[ds.kept[k]];
     SpatialConsistencyConfig consistency = config_.consistency;
@@ -56,17 +63,20 @@ StaticMappingOutput StaticMapping::process(double time, const Eigen::Isometry3d&
     if (out.labels[i] == kDynamic) dynamic_points.push_back(world[i]);
   }
   out.times.labels = msSince(start);
-  // Independent of each other, and each a stream of hash lookups: one per core.
+  // Independent of each other, and each a stream of hash lookups: one per core. This thread
+  // takes M_scc first (parallel_invoke runs its last task here and offers the others), so that a
+  // core that comes free later (from M_v's update, alongside in Lio) finds the static map's
+  // shard fills still to share, not M_scc's one task left over.
   tbb::parallel_invoke(
-      [&] {
-        const auto t = Clock::now();
-        short_term_.update(time, world_T_body.translation(), static_points);
-        out.times.scc_map = msSince(t);
-      },
       [&] {
         const auto t = Clock::now();
         out.delta = map_.update(static_points, dynamic_points);
         out.times.static_map = msSince(t);
+      },
+      [&] {
+        const auto t = Clock::now();
+        short_term_.update(time, world_T_body.translation(), static_points);
+        out.times.scc_map = msSince(t);
       });
   out.counts.map_points = map_.size();
   out.counts.scc_static_voxels = short_term_.staticVoxelCount();

@@ -30,6 +30,9 @@ struct VoxelDownsampler::Table {
   CellTable cells[2];
   std::vector<uint32_t> kept_second;     // the second part's kept list
   std::vector<uint32_t> slot_of_second;  // the second part's slot -> final slot
+  bool split = false;                    // the last run used both parts
+  double voxel = 0;
+  size_t kept = 0;
 };
 
 VoxelDownsampler::VoxelDownsampler() : table_(std::make_unique<Table>()) {}
@@ -75,8 +78,11 @@ Downsampled VoxelDownsampler::run(const std::vector<Eigen::Vector3d>& points, do
   out.represented_by.assign(points.size(), -1);
   const auto n = static_cast<uint32_t>(points.size());
   Table& t = *table_;
-  if (n < kParallelFrom) {
+  t.voxel = voxel;
+  t.split = n >= kParallelFrom;
+  if (!t.split) {
     downsamplePart(points, voxel, mask, 0, n, t.cells[0], out.kept, out.represented_by);
+    t.kept = out.kept.size();
     return out;
   }
   const uint32_t half = n / 2;
@@ -108,8 +114,22 @@ Downsampled VoxelDownsampler::run(const std::vector<Eigen::Vector3d>& points, do
     int32_t& r = out.represented_by[i];
     if (r >= 0) r = static_cast<int32_t>(t.slot_of_second[static_cast<size_t>(r)]);
   }
+  t.kept = out.kept.size();
   return out;
 }
+
+int32_t VoxelDownsampler::keptAt(int32_t x, int32_t y, int32_t z) const {
+  const Table& t = *table_;
+  const VoxelKey key{x, y, z};
+  if (const auto it = t.cells[0].find(key); it != t.cells[0].end())
+    return static_cast<int32_t>(it->second.slot);
+  if (!t.split) return -1;
+  const auto it = t.cells[1].find(key);
+  return it == t.cells[1].end() ? -1 : static_cast<int32_t>(t.slot_of_second[it->second.slot]);
+}
+
+double VoxelDownsampler::lastVoxel() const { return table_->voxel; }
+size_t VoxelDownsampler::lastKept() const { return table_->kept; }
 
 Downsampled voxelDownsample(const std::vector<Eigen::Vector3d>& points, double voxel,
                             const std::vector<uint8_t>* mask) {

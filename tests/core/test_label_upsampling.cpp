@@ -1,7 +1,9 @@
 // Label upsampling.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -77,5 +79,44 @@ TEST_CASE("label upsampling: near unstable points a raw point takes the nearest 
     CHECK_THROWS_AS(nearestRepresentatives(pts, ds, v, {stable}, unstable), std::invalid_argument);
     const std::vector<Vector3d> fewer(pts.begin(), pts.end() - 1);
     CHECK_THROWS_AS(nearestRepresentatives(fewer, ds, v, classes, unstable), std::invalid_argument);
+  }
+}
+
+TEST_CASE("label upsampling with the downsampler's own table gives the same representatives") {
+  // Clouds below and above the size from which the downsampler works in two parts (8192), with
+  // clustered unstable voxels: every raw point must get the representative the self-built table
+  // gives it, and keptAt must find every kept voxel and no other.
+  for (const size_t n : {3000u, 40000u}) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> coord(-6.0, 6.0);
+    std::vector<Vector3d> pts(n);
+    for (Vector3d& p : pts) p = Vector3d(coord(rng), coord(rng), 0.25 * coord(rng));
+    const double v = 0.5;
+    VoxelDownsampler downsampler;
+    const Downsampled ds = downsampler.run(pts, v);
+    const uint8_t stable = static_cast<uint8_t>(Stability::kStable);
+    const uint8_t unstable = static_cast<uint8_t>(Stability::kUnstable);
+    std::vector<uint8_t> classes(ds.kept.size(), stable);
+    for (size_t k = 0; k < ds.kept.size(); ++k)
+      if ((pts[ds.kept[k]] - Vector3d(2, -1, 0)).norm() < 2.0) classes[k] = unstable;
+    CHECK(nearestRepresentatives(pts, ds, downsampler, classes, unstable) ==
+          nearestRepresentatives(pts, ds, v, classes, unstable));
+    for (size_t k = 0; k < ds.kept.size(); ++k) {
+      const Vector3d& p = pts[ds.kept[k]];
+      const auto key = [&](int a) { return static_cast<int32_t>(std::floor(p(a) / v)); };
+      REQUIRE(downsampler.keptAt(key(0), key(1), key(2)) == static_cast<int32_t>(k));
+    }
+    CHECK(downsampler.keptAt(1000, 1000, 1000) == -1);
+    CHECK(downsampler.lastVoxel() == v);
+    CHECK(downsampler.lastKept() == ds.kept.size());
+  }
+  SECTION("a downsampler whose last run made another cloud is rejected") {
+    const std::vector<Vector3d> a{{0.1, 0.1, 0.1}, {2.1, 0.1, 0.1}};
+    VoxelDownsampler downsampler;
+    const Downsampled ds = downsampler.run(a, 1.0);
+    downsampler.run({{0.1, 0.1, 0.1}}, 1.0);
+    const uint8_t unstable = static_cast<uint8_t>(Stability::kUnstable);
+    CHECK_THROWS_AS(nearestRepresentatives(a, ds, downsampler, {unstable, unstable}, unstable),
+                    std::invalid_argument);
   }
 }

@@ -19,4 +19,11 @@ std::vector<int32_t> nearestRepresentatives(const std::vector<Eigen::Vector3d>& 
                                             const Downsampled& ds, double voxel,
                                             const std::vector<uint8_t>& classes, uint8_t focus);
 
+// The same, with the voxel table of the downsampler whose last run made `ds` (its voxel edge is
+// the one searched): no table of the kept voxels is built. Throws std::invalid_argument when
+// that run kept another count of points.
+std::vector<int32_t> nearestRepresentatives(const std::vector<Eigen::Vector3d>& points,
+                                            const Downsampled& ds, const VoxelDownsampler& made_ds,
+                                            const std::vector<uint8_t>& classes, uint8_t focus);
+
 }  // namespace stlio

@@ -53,9 +53,12 @@ class StaticMapping {
   // body: the scan's points (body frame, the frame `ds` was computed in, edge `voxel`); points
   // outside ds (represented_by -1) are FILTERED. stability: per kept point, or nullptr when there
   // is no dynamic detection (every point STATIC). time: the scan's (s), for M_scc's lifetime.
+  // made_ds (optional): the downsampler whose last run made ds, its voxel table reused for the
+  // label upsampling (it must have run at edge `voxel`).
   StaticMappingOutput process(double time, const Eigen::Isometry3d& world_T_body,
                               const std::vector<Eigen::Vector3d>& body, const Downsampled& ds,
-                              double voxel, const std::vector<Stability>* stability);
+                              double voxel, const std::vector<Stability>* stability,
+                              const VoxelDownsampler* made_ds = nullptr);
 
   const StaticMap& map() const;
   const ShortTermStaticMap& shortTerm() const;

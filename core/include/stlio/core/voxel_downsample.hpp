@@ -27,6 +27,13 @@ class VoxelDownsampler {
   Downsampled run(const std::vector<Eigen::Vector3d>& points, double voxel,
                   const std::vector<uint8_t>* mask = nullptr);
 
+  // Of the last run: the index into `kept` of voxel (x, y, z) (floor(point / voxel) per axis),
+  // or -1 where it kept no point; the voxel edge and the count of points kept. The table is the
+  // run's own, so whoever needs the kept voxels by key need not build one.
+  int32_t keptAt(int32_t x, int32_t y, int32_t z) const;
+  double lastVoxel() const;
+  size_t lastKept() const;
+
  private:
   struct Table;
   std::unique_ptr<Table> table_;
