@@ -3,6 +3,7 @@
 #include <tsl/robin_map.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <deque>
 #include <optional>
 #include <stdexcept>
@@ -13,51 +14,51 @@
 
 namespace stlio {
 namespace {
-using Recent = RecentKeys<4096>;
+using Recent = RecentKeys<4096>;  // the values: entries of the scan's list
+// Voxels from the sensor an entry can name; max_range must stay within it (less two voxels:
+// a point at max_range and the sensor each round down).
+constexpr double kMaxOffset = 32767;
+constexpr double kMaxRangeVoxels = kMaxOffset - 2;
 }  // namespace
 
 struct ShortTermStaticMap::Impl {
-  struct Voxel {
-    VoxelKey key;
+  // 12 bytes, not 16: with its 12-byte key a bucket of the index takes 28 bytes, not 40.
+  struct __attribute__((packed, aligned(4))) Voxel {
     int points = 0;      // static points within the lifetime
-    int pending = 0;     // points of the scan being added, not yet in `points`
     uint64_t scans = 0;  // which of the live scans gave them (scan sequence mod 64)
+  };
+  static_assert(sizeof(Voxel) == 12, "a packed voxel");
+  // A voxel's points in one scan, the voxel as its offset from the scan's sensor voxel (points
+  // lie within max_range of the sensor: kMaxOffset voxels at most), 8 bytes.
+  struct Entry {
+    int16_t dx = 0, dy = 0, dz = 0;
+    uint16_t points = 0;
   };
   struct Scan {
     double time = 0;
-    uint64_t bit = 0;                              // this scan's bit in Voxel::scans
-    std::vector<std::pair<uint32_t, int>> counts;  // (slot, points), each voxel once
+    uint64_t bit = 0;  // this scan's bit in Voxel::scans
+    VoxelKey base;     // the sensor's voxel
+    // A voxel the recent-voxel cache forgot and met again, or with more than 65535 points, has
+    // more than one entry.
+    std::vector<Entry> counts;
+    VoxelKey keyOf(const Entry& e) const {
+      return VoxelKey{base.x + e.dx, base.y + e.dy, base.z + e.dz};
+    }
   };
   bool isStatic(const Voxel& v, const ShortTermStaticMapConfig& c) const {
     return v.points >= c.min_points && __builtin_popcountll(v.scans) >= c.min_scans;
   }
-  // Voxels live in stable slots, so a scan's list and the expiry reach them without hashing;
-  // the index is asked once per voxel run of a scan, and not even that when `recent` knows it.
-  tsl::robin_map<VoxelKey, uint32_t, VoxelKeyHash> index;
-  std::vector<Voxel> voxels;
-  std::vector<uint32_t> free_slots;
+  // The index holds the voxels themselves. A scan's points are counted per voxel in the scan's
+  // own list first (consecutive points mostly share a voxel, and a ring or column later it is
+  // met again: `recent` finds its entry), then each voxel is filed with one lookup and later
+  // expired with one: a cache miss per voxel and scan where a table of slots beside the index
+  // took two.
+  tsl::robin_map<VoxelKey, Voxel, VoxelKeyHash> index;
   uint64_t sequence = 0;
   std::deque<Scan> scans;
   size_t static_voxels = 0;
   size_t refused = 0;
   double inverse = 5.0;
-
-  // The voxel's slot, a new one if there is room, else Recent::kNone.
-  uint32_t slotOf(const VoxelKey& k, size_t max_voxels) {
-    if (const auto it = index.find(k); it != index.end()) return it->second;
-    if (index.size() >= max_voxels) return Recent::kNone;
-    uint32_t slot;
-    if (free_slots.empty()) {
-      slot = static_cast<uint32_t>(voxels.size());
-      voxels.emplace_back();
-    } else {
-      slot = free_slots.back();
-      free_slots.pop_back();
-    }
-    voxels[slot] = Voxel{k, 0, 0, 0};
-    index.emplace(k, slot);
-    return slot;
-  }
 };
 
 ShortTermStaticMap::ShortTermStaticMap(const ShortTermStaticMapConfig& config)
@@ -68,6 +69,8 @@ ShortTermStaticMap::ShortTermStaticMap(const ShortTermStaticMapConfig& config)
     throw std::invalid_argument(
         "ShortTermStaticMap: voxel_size, lifetime_seconds, max_range, min_points and max_voxels "
         "must be positive (max_voxels below 2^32 - 1), min_scans in [1, 64]");
+  if (!(config.max_range / config.voxel_size <= kMaxRangeVoxels))
+    throw std::invalid_argument("ShortTermStaticMap: max_range must be at most 32765 voxel_size");
   impl_->inverse = 1.0 / config.voxel_size;
 }
 
@@ -79,16 +82,15 @@ void ShortTermStaticMap::expire(double now) {
   Impl& m = *impl_;
   while (!m.scans.empty() && m.scans.front().time < now - config_.lifetime_seconds) {
     const Impl::Scan& scan = m.scans.front();
-    for (const auto& [slot, n] : scan.counts) {
-      Impl::Voxel& v = m.voxels[slot];
+    for (const Impl::Entry& e : scan.counts) {
+      const auto it = m.index.find(scan.keyOf(e));
+      if (it == m.index.end()) continue;  // not expected: a listed voxel holds these points
+      Impl::Voxel& v = it.value();
       const bool was = m.isStatic(v, config_);
-      v.points -= n;
+      v.points -= e.points;
       v.scans &= ~scan.bit;
       if (was && !m.isStatic(v, config_)) --m.static_voxels;
-      if (v.points <= 0) {
-        m.index.erase(v.key);
-        m.free_slots.push_back(slot);
-      }
+      if (v.points <= 0) m.index.erase(it);
     }
     m.scans.pop_front();
   }
@@ -104,43 +106,54 @@ void ShortTermStaticMap::update(double now, const Eigen::Vector3d& sensor,
   scan.time = time;
   // More than 64 live scans: bits are shared and scans under-counted (voxels look less static).
   scan.bit = uint64_t{1} << (m.sequence++ % 64);
-  // A scan's count lives in the voxel until the scan is done, and the scan lists each voxel it
-  // touched once. Consecutive points mostly share a voxel, and a ring (or column) later the
-  // voxel is met again: `recent` answers both without the index.
+  const std::optional<VoxelKey> base = voxelKeyOf(sensor, m.inverse);
+  if (!base) return;  // no point is within range of a sensor off the grid
+  scan.base = *base;
   const double range2 = config_.max_range * config_.max_range;
-  Recent recent;
+  Recent recent;  // voxel key -> its entry in scan.counts
   for (const Eigen::Vector3d& p : static_points) {
     if (!((p - sensor).squaredNorm() <= range2)) continue;  // also NaN
     const std::optional<VoxelKey> k = voxelKeyOf(p, m.inverse);
     if (!k) continue;
-    uint32_t slot = recent.find(*k);
-    if (slot == Recent::kNone) {
-      slot = m.slotOf(*k, config_.max_voxels);
-      if (slot == Recent::kNone) {  // at the cap: the point is refused
-        ++m.refused;
+    uint32_t at = recent.find(*k);
+    if (at == Recent::kNone || scan.counts[at].points == UINT16_MAX) {
+      at = static_cast<uint32_t>(scan.counts.size());
+      scan.counts.push_back(Impl::Entry{static_cast<int16_t>(k->x - base->x),
+                                        static_cast<int16_t>(k->y - base->y),
+                                        static_cast<int16_t>(k->z - base->z), 0});
+      recent.put(*k, at);
+    }
+    ++scan.counts[at].points;
+  }
+  // Filed in the order first met, so the voxels made before the cap binds are the same as when
+  // each point was filed at once; a refused voxel's points are counted and its entry dropped.
+  size_t kept = 0;
+  for (size_t i = 0; i < scan.counts.size(); ++i) {
+    const Impl::Entry e = scan.counts[i];
+    const VoxelKey key = scan.keyOf(e);
+    auto it = m.index.find(key);
+    if (it == m.index.end()) {
+      if (m.index.size() >= config_.max_voxels) {
+        m.refused += e.points;
         continue;
       }
-      recent.put(*k, slot);
+      it = m.index.emplace(key, Impl::Voxel{}).first;
     }
-    Impl::Voxel& v = m.voxels[slot];
-    if (v.pending++ == 0) scan.counts.emplace_back(slot, 0);  // first of this scan
-  }
-  for (auto& [slot, n] : scan.counts) {
-    Impl::Voxel& v = m.voxels[slot];
+    Impl::Voxel& v = it.value();
     const bool was = m.isStatic(v, config_);
-    n = v.pending;
-    v.pending = 0;
-    v.points += n;
+    v.points += e.points;
     v.scans |= scan.bit;
     if (!was && m.isStatic(v, config_)) ++m.static_voxels;
+    scan.counts[kept++] = e;
   }
+  scan.counts.resize(kept);
 }
 
 bool ShortTermStaticMap::isStatic(const Eigen::Vector3d& p) const {
   const std::optional<VoxelKey> k = voxelKeyOf(p, impl_->inverse);
   if (!k) return false;
   const auto it = impl_->index.find(*k);
-  return it != impl_->index.end() && impl_->isStatic(impl_->voxels[it->second], config_);
+  return it != impl_->index.end() && impl_->isStatic(it->second, config_);
 }
 
 size_t ShortTermStaticMap::voxelCount() const { return impl_->index.size(); }

@@ -148,4 +148,32 @@ TEST_CASE("short-term static map: rejects bad configuration") {
   CHECK_THROWS_AS(make([](auto& c) { c.min_scans = 65; }), std::invalid_argument);
   CHECK_NOTHROW(make([](auto& c) { c.min_scans = 64; }));
   CHECK_THROWS_AS(make([](auto& c) { c.max_voxels = 0; }), std::invalid_argument);
+  // A scan lists its voxels as 16-bit offsets from the sensor's voxel.
+  CHECK_NOTHROW(make([](auto& c) { c.max_range = 0.2 * 32765; }));
+  CHECK_THROWS_AS(make([](auto& c) { c.max_range = 0.2 * 32770; }), std::invalid_argument);
+  CHECK_THROWS_AS(make([](auto& c) {
+                    c.voxel_size = 0.05;
+                    c.max_range = 2000;
+                  }),
+                  std::invalid_argument);
+}
+
+TEST_CASE("short-term static map: a voxel's points add up past a scan entry's 65535, far away") {
+  // 70000 points in one voxel of one scan, the sensor 5 km from the origin (offsets from its
+  // voxel): all of them count, and they expire together.
+  const Vector3d sensor(5000.0, -3000.0, 2.0);
+  const std::vector<Vector3d> many(70000, sensor + Vector3d(10.05, 0.05, 0.05));
+  ShortTermStaticMap m(ShortTermStaticMapConfig{0.2, 2.0, 70000, 1, 40.0, 1000});
+  m.update(0.0, sensor, many);
+  CHECK(m.voxelCount() == 1);
+  CHECK(m.isStatic(many[0]));
+  ShortTermStaticMap fewer(ShortTermStaticMapConfig{0.2, 2.0, 70001, 1, 40.0, 1000});
+  fewer.update(0.0, sensor, many);
+  CHECK_FALSE(fewer.isStatic(many[0]));
+  // Points on both sides of the sensor, at the edge of the range.
+  m.update(0.1, sensor, {sensor + Vector3d(-39.9, 0, 0), sensor + Vector3d(0, 39.9, -0.05)});
+  CHECK(m.voxelCount() == 3);
+  m.update(3.0, sensor, {});
+  CHECK(m.voxelCount() == 0);
+  CHECK_FALSE(m.isStatic(many[0]));
 }

@@ -332,6 +332,10 @@ TEST_CASE("consistency: and static_map: keys reach the config, bad values are er
   CHECK_THAT(errorOf("consistency: {static_overlap: 1.5}"),
              Catch::Contains("consistency.static_overlap"));
   CHECK_THAT(errorOf("consistency: {min_scans: 65}"), Catch::Contains("consistency.min_scans"));
+  CHECK_THAT(errorOf("consistency: {voxel_size: 0.05, max_range: 2000}"),
+             Catch::Contains("consistency.max_range") && Catch::Contains("32765"));
+  CHECK(run::parseRunConfig("consistency: {voxel_size: 0.2, max_range: 6553}", "test")
+            .lio.mapping.consistency.short_term.max_range == 6553);
   CHECK_THAT(errorOf("consistency: {max_elongation: 0.5}"),
              Catch::Contains("consistency.max_elongation"));
   CHECK_THAT(errorOf("consistency: {epsilon: 1}"), Catch::Contains("consistency.epsilon"));
