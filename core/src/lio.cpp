@@ -312,10 +312,7 @@ struct Lio::Impl {
           updateRegistrationMaps(reg);
           result.times.map_update = msSince(t);
         },
-        [&] {
-          mapScan(mapping, scan, pose, body, ds, config.downsample_voxel, mapping_stability,
-                  downsampler, result);
-        });
+        [&] { mapScan(mapping, scan, pose, body, ds, downsampler, mapping_stability, result); });
     result.times.mapping += long_term_ms;
     result.mapping.long_term_points = long_term_points;
     result.times.total = msSince(start);

@@ -120,8 +120,7 @@ struct PosedMapping::Impl {
           result.times.map_update = msSince(t);
         },
         [&] {
-          mapScan(mapping, scan, *end_pose, body, ds, config.downsample_voxel, mapping_stability,
-                  downsampler, result);
+          mapScan(mapping, scan, *end_pose, body, ds, downsampler, mapping_stability, result);
         });
     result.times.mapping += long_term_ms;
     result.mapping.long_term_points = long_term_points;

@@ -9,8 +9,8 @@
 namespace stlio {
 
 void mapScan(StaticMapping& mapping, const Scan& scan, const Eigen::Isometry3d& world_T_body,
-             const std::vector<Eigen::Vector3d>& body, const Downsampled& ds, double voxel,
-             const std::vector<Stability>* stability, const VoxelDownsampler& made_ds,
+             const std::vector<Eigen::Vector3d>& body, const Downsampled& ds,
+             const VoxelDownsampler& made_ds, const std::vector<Stability>* stability,
              ScanResult& result);
 
 }  // namespace stlio

@@ -15,10 +15,6 @@
 namespace stlio {
 namespace {
 using Recent = RecentKeys<4096>;  // the values: entries of the scan's list
-// Voxels from the sensor an entry can name; max_range must stay within it (less two voxels:
-// a point at max_range and the sensor each round down).
-constexpr double kMaxOffset = 32767;
-constexpr double kMaxRangeVoxels = kMaxOffset - 2;
 }  // namespace
 
 struct ShortTermStaticMap::Impl {
@@ -29,7 +25,7 @@ struct ShortTermStaticMap::Impl {
   };
   static_assert(sizeof(Voxel) == 12, "a packed voxel");
   // A voxel's points in one scan, the voxel as its offset from the scan's sensor voxel (points
-  // lie within max_range of the sensor: kMaxOffset voxels at most), 8 bytes.
+  // lie within max_range of the sensor: ShortTermStaticMapConfig::kMaxRangeVoxels), 8 bytes.
   struct Entry {
     int16_t dx = 0, dy = 0, dz = 0;
     uint16_t points = 0;
@@ -69,7 +65,7 @@ ShortTermStaticMap::ShortTermStaticMap(const ShortTermStaticMapConfig& config)
     throw std::invalid_argument(
         "ShortTermStaticMap: voxel_size, lifetime_seconds, max_range, min_points and max_voxels "
         "must be positive (max_voxels below 2^32 - 1), min_scans in [1, 64]");
-  if (!(config.max_range / config.voxel_size <= kMaxRangeVoxels))
+  if (!(config.max_range / config.voxel_size <= ShortTermStaticMapConfig::kMaxRangeVoxels))
     throw std::invalid_argument("ShortTermStaticMap: max_range must be at most 32765 voxel_size");
   impl_->inverse = 1.0 / config.voxel_size;
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "extrinsic_parse.hpp"
 #include "stlio/yaml/strict_map.hpp"
@@ -285,8 +286,10 @@ void readConsistency(StrictMap m, SpatialConsistencyConfig& c) {
   t.min_points = m.integer("min_points", t.min_points, 1, 100000);
   t.min_scans = m.integer("min_scans", t.min_scans, 1, 64);  // a 64-bit mask of scans
   t.max_range = m.positive("max_range", t.max_range);
-  if (t.max_range / t.voxel_size > 32765)  // a scan lists M_scc voxels as 16-bit offsets
-    throw ConfigError(m.where("max_range") + ": must be at most 32765 voxel_size");
+  if (t.max_range / t.voxel_size > ShortTermStaticMapConfig::kMaxRangeVoxels)
+    throw ConfigError(m.where("max_range") + ": must be at most " +
+                      std::to_string(static_cast<int>(ShortTermStaticMapConfig::kMaxRangeVoxels)) +
+                      " voxel_size");
   t.max_voxels = count(m, "max_voxels", t.max_voxels);
   m.finish();
 }

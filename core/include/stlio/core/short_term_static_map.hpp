@@ -20,7 +20,10 @@ struct ShortTermStaticMapConfig {
   int min_points = 5;             // static points within the lifetime for a static voxel
   int min_scans = 5;              // ... from this many distinct scans (at most 64)
   double max_range = 40.0;        // m from the sensor; farther points are not kept
-  size_t max_voxels = 2000000;    // hard cap: points that would need a new voxel are refused
+  // max_range / voxel_size at most: a scan lists its voxels as 16-bit offsets from the sensor's
+  // (32767, less a voxel each for a point at max_range and the sensor rounding down).
+  static constexpr double kMaxRangeVoxels = 32765;
+  size_t max_voxels = 2000000;  // hard cap: points that would need a new voxel are refused
 };
 
 class ShortTermStaticMap {
